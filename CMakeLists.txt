@@ -1,0 +1,48 @@
+cmake_minimum_required(VERSION 3.25)
+project(quicksand VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+
+option(QS_WERROR "Treat warnings as errors" ON)
+option(QS_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(QS_BUILD_TESTS "Build the tests" ON)
+option(QS_BUILD_BENCH "Build the benchmarks" ON)
+
+# Bit-reproducibility: no contraction of a*b+c into FMA, never fast-math (docs/decisions).
+add_compile_options(-ffp-contract=off -fno-fast-math)
+add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
+if(QS_WERROR)
+  add_compile_options(-Werror)
+endif()
+if(QS_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+add_library(qs_engine
+  src/engine/broad_phase.cpp
+  src/engine/geometry.cpp
+  src/engine/hash.cpp
+  src/engine/solver.cpp
+  src/engine/world.cpp
+)
+target_include_directories(qs_engine PUBLIC include)
+
+add_executable(quicksand apps/quicksand/main.cpp)
+target_link_libraries(quicksand PRIVATE qs_engine)
+
+if(QS_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  add_subdirectory(tests)
+endif()
+
+if(QS_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

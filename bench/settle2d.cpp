@@ -1,0 +1,101 @@
+// settle2d reference scene (../shared/bench/README.md): N discs read from an `x y r` file, box
+// walls at y = 0, x = 0, x = 40, density 1, gravity 1, mu = 0.3, no cohesion, settle for T.
+//
+// usage: qs_settle2d FILE [--T 30] [--dt 0.01] [--tol 1e-4] [--min-sweeps 1]
+//                         [--max-sweeps 10000] [--seed 1]
+// Prints one `key value` line per metric (time per step, sweeps per step, contact updates per
+// second, max overlap over the mean radius, floor force over the weight, kinetic energy).
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "qs/world.h"
+
+int main(int argc, char** argv) {
+  if (argc < 2) {
+    std::fprintf(stderr, "usage: qs_settle2d FILE [--T t] [--dt dt] [--tol eps] ...\n");
+    return 2;
+  }
+  double total_time = 30.0, dt = 0.01, tol = 1e-4;
+  long min_sweeps = 1, max_sweeps = 10000, seed = 1;
+  for (int i = 2; i + 1 < argc; i += 2) {
+    const std::string key = argv[i];
+    const char* v = argv[i + 1];
+    if (key == "--T") total_time = std::atof(v);
+    else if (key == "--dt") dt = std::atof(v);
+    else if (key == "--tol") tol = std::atof(v);
+    else if (key == "--min-sweeps") min_sweeps = std::atol(v);
+    else if (key == "--max-sweeps") max_sweeps = std::atol(v);
+    else if (key == "--seed") seed = std::atol(v);
+    else {
+      std::fprintf(stderr, "qs_settle2d: unknown option %s\n", key.c_str());
+      return 2;
+    }
+  }
+  qs::WorldDef def;
+  def.gravity = {0.0, -1.0};
+  def.material.friction = 0.3;
+  def.solver.dt = dt;
+  def.solver.tolerance = tol;
+  def.solver.min_sweeps = static_cast<int>(min_sweeps);
+  def.solver.max_sweeps = static_cast<int>(max_sweeps);
+  def.solver.seed = static_cast<std::uint64_t>(seed);
+  qs::World world(def);
+  world.add_wall({qs::WallShape::half_plane, {0.0, 0.0}, {0.0, 1.0}, {}});
+  world.add_wall({qs::WallShape::half_plane, {0.0, 0.0}, {1.0, 0.0}, {}});
+  world.add_wall({qs::WallShape::half_plane, {40.0, 0.0}, {-1.0, 0.0}, {}});
+
+  std::ifstream in(argv[1]);
+  if (!in) {
+    std::fprintf(stderr, "qs_settle2d: cannot read %s\n", argv[1]);
+    return 1;
+  }
+  std::string line;
+  int line_no = 0;
+  double radius_sum = 0.0;
+  while (std::getline(in, line)) {
+    ++line_no;
+    if (line.empty() || line[0] == '#') continue;
+    std::istringstream ls(line);
+    qs::DiscDef d;
+    if (!(ls >> d.position.x >> d.position.y >> d.radius) || d.radius <= 0.0) {
+      std::fprintf(stderr, "%s:%d: expected 'x y r' with r > 0\n", argv[1], line_no);
+      return 1;
+    }
+    radius_sum += d.radius;
+    world.add_disc(d);
+  }
+  const std::size_t n = world.model().disc_count();
+  double weight = 0.0;
+  for (double m : world.model().mass) weight += m;
+
+  const long steps = std::lround(total_time / dt);
+  double sweeps = 0.0, updates = 0.0;
+  long capped = 0;
+  const auto start = std::chrono::steady_clock::now();
+  for (long s = 0; s < steps; ++s) {
+    world.step();
+    const qs::StepStats& st = world.last_stats();
+    sweeps += st.sweeps;
+    updates += static_cast<double>(st.sweeps) * st.candidates;
+    capped += st.hit_cap ? 1 : 0;
+  }
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const double r_mean = radius_sum / static_cast<double>(n);
+  const auto loads = world.wall_loads();
+  std::printf("discs %zu\nsteps %ld\ndt %g\ntolerance %g\n", n, steps, dt, tol);
+  std::printf("loop_seconds %.4f\nseconds_per_step %.6g\nsweeps_per_step %.2f\n", wall,
+              wall / static_cast<double>(steps), sweeps / static_cast<double>(steps));
+  std::printf("steps_capped %ld\ncontact_updates_per_second %.4g\n", capped, updates / wall);
+  std::printf("max_overlap_over_mean_radius %.5f\n",
+              qs::max_overlap(world.model(), world.state()) / r_mean);
+  std::printf("floor_force_over_weight %.5f\n", -loads[0].force.y / weight);
+  std::printf("kinetic_energy %.4g\n", world.last_stats().kinetic_energy);
+  return 0;
+}

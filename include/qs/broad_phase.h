@@ -1,0 +1,37 @@
+// Cell-list broad phase (docs/theory.md section 5): O(N) per step.
+#pragma once
+
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "qs/vec2.h"
+
+namespace qs {
+
+struct Model;
+
+// A candidate pair: disc a and disc b (b > a), or disc a and wall (b = wall_flag | w).
+struct CandidatePair {
+  std::uint32_t a = 0;
+  std::uint32_t b = 0;
+};
+
+// Reusable buffers of the cell list.
+struct CellList {
+  std::vector<std::uint32_t> cell_start;  // (cells + 1) offsets into body_of
+  std::vector<std::uint32_t> body_of;     // discs sorted by cell
+  std::vector<std::uint32_t> cell_of;     // cell of each disc
+  std::vector<std::uint32_t> scratch;     // one disc's neighbours, sorted before output
+};
+
+// Appends to `out`, in ascending (a, b) order with walls after discs for each a, every pair whose
+// gap is below `cutoff` (length). Periodic x uses the minimum image.
+void find_candidates(const Model& model, std::span<const Vec2> position, double cutoff,
+                     CellList& cells, std::vector<CandidatePair>& out);
+
+// The same set by testing every pair: the oracle for tests.
+void find_candidates_brute_force(const Model& model, std::span<const Vec2> position,
+                                 double cutoff, std::vector<CandidatePair>& out);
+
+}  // namespace qs

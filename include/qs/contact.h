@@ -1,0 +1,41 @@
+// The hot per-contact record the solver works on (docs/theory.md sections 2 and 4).
+#pragma once
+
+#include <cstdint>
+
+#include "qs/vec2.h"
+
+namespace qs {
+
+// Velocity of a body during the solve. Walls and prescribed bodies have zero inverse mass.
+struct BodyVelocity {
+  Vec2 v;          // length / time
+  double w = 0.0;  // rad / time
+};
+
+// One candidate pair. Bodies a and b index the solver velocity array, where walls share one
+// static slot (index = disc count). Forces act on b; minus them act on a.
+struct ContactRow {
+  std::uint32_t a = 0;
+  std::uint32_t b = 0;
+  Vec2 n;                    // unit normal from a to b
+  double gap = 0.0;          // gap at the start of the step (length), < 0 is overlap
+  double bias = 0.0;         // max(gap, 0) / dt (length / time), eq. (8)
+  double ra = 0.0;           // lever arm of a (its radius)
+  double rb = 0.0;           // lever arm of b (its radius; 0 for a wall)
+  // Inverse masses and inertias, times dt: velocity change per unit force.
+  double wa = 0.0, wb = 0.0;    // dt / m
+  double ia = 0.0, ib = 0.0;    // dt / I
+  // Effective "stiffness" of each row: force per unit velocity, m_eff / dt (eqs. 5-7).
+  double kn = 0.0;
+  double kt = 0.0;
+  double kr = 0.0;
+  double lower = 0.0;        // lower bound of R_n: -b F_c (force)
+  double shift = 0.0;        // b F_c, added to R_n in the friction thresholds (force)
+  double rolling_arm = 0.0;  // mu_r r_red (length)
+  double rn = 0.0;           // R_n (force)
+  double rt = 0.0;           // R_t (force)
+  double m = 0.0;            // rolling torque M (force length)
+};
+
+}  // namespace qs

@@ -1,0 +1,220 @@
+// quicksand engine: 2D non-smooth contact dynamics (Moreau-Jean, theta = 1) of discs and walls
+// with Signorini, Coulomb friction, rolling friction and constant-force cohesion.
+//
+// The engine never parses files, prints or writes output. A World holds
+//   - a Model: what is fixed while stepping (radii, masses, walls, material, settings),
+//   - a State: exactly what a bit-exact restart needs (positions, velocities, external loads,
+//     the per-pair contact memory with impulses and bonds, the solver's random generator),
+//   - scratch: per-step contact rows and statistics.
+// Equations are numbered as in docs/theory.md.
+#pragma once
+
+#include <cstdint>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "qs/broad_phase.h"
+#include "qs/contact.h"
+#include "qs/rng.h"
+#include "qs/vec2.h"
+
+namespace qs {
+
+// How a disc moves.
+enum class Motion : std::uint8_t {
+  dynamic = 0,     // integrates forces and contact impulses
+  prescribed = 1,  // moves with the velocity and angular velocity held in State; infinite mass
+};
+
+struct DiscDef {
+  Vec2 position;                   // length
+  double radius = 0.5;             // length, > 0
+  double density = 1.0;            // mass per area (2D), > 0; mass = density * pi * r^2
+  double angle = 0.0;              // rad
+  Vec2 velocity;                   // length / time
+  double angular_velocity = 0.0;   // rad / time
+  Motion motion = Motion::dynamic;
+  bool can_bond = true;            // false: contacts of this disc never carry a bond
+};
+
+enum class WallShape : std::uint8_t {
+  half_plane = 0,  // everything on the side opposite to `normal` from `point` is solid
+  segment = 1,     // a two-sided line segment from `point` to `end` (thickness 0)
+};
+
+struct WallDef {
+  WallShape shape = WallShape::half_plane;
+  Vec2 point;              // a point on the wall surface (length); the segment's first end
+  Vec2 normal{0.0, 1.0};   // half plane: unit normal pointing into the free side
+  Vec2 end;                // segment: second end point (length)
+};
+
+// Contact law parameters (docs/theory.md section 2). One material for all pairs.
+struct Material {
+  double friction = 0.3;          // Coulomb coefficient mu, >= 0
+  double rolling_friction = 0.0;  // mu_r, >= 0; threshold |M| <= mu_r r_red (R_n + b F_c)
+  double cohesion_force = 0.0;    // F_c, force, >= 0
+  double cohesion_range = 0.0;    // d_c, length, >= 0
+};
+
+// Which contacts are cohesive (docs/theory.md section 2.4).
+enum class CohesionMode : std::uint8_t {
+  all_in_range = 0,  // every pair with gap < d_c attracts with F_c (preparation, settling)
+  bonded = 1,        // only pairs whose persistent `bonded` flag is set (living quicksand)
+};
+
+struct SolverSettings {
+  double dt = 1e-3;              // time step (time), > 0
+  double tolerance = 1e-4;       // global relative criterion eq. (14), > 0
+  int min_sweeps = 20;           // >= 1
+  int max_sweeps = 10000;        // >= min_sweeps
+  std::uint64_t seed = 1;        // seeds the sweep-order generator
+  double skin = 0.0;             // extra candidate distance (length) beyond eq. (16), >= 0
+};
+
+struct WorldDef {
+  Vec2 gravity{0.0, -1.0};       // acceleration (length / time^2)
+  double fluid_density = 0.0;    // buoyancy: gravity on a disc is scaled by 1 - rho_f / rho
+  double fluid_viscosity = 0.0;  // Stokes drag eta (force time / length^2), 0 = off
+  bool periodic_x = false;       // periodic in x over [x_min, x_max)
+  double x_min = 0.0;
+  double x_max = 0.0;
+  Material material;
+  CohesionMode cohesion = CohesionMode::all_in_range;
+  double bond_time = 1e300;      // tau_bond (time): closed this long, a contact bonds
+  SolverSettings solver;
+};
+
+// Fixed once built (changes only through World's add/remove calls). Arrays are (discs x 1).
+struct Model {
+  WorldDef def;
+  std::vector<double> radius;          // length
+  std::vector<double> density;         // mass / area
+  std::vector<double> mass;            // mass
+  std::vector<double> inertia;         // mass length^2, m r^2 / 2
+  std::vector<double> gravity_scale;   // 1 - rho_f / rho (buoyancy)
+  std::vector<double> drag;            // linear Stokes coefficient 6 pi eta r (force time / length)
+  std::vector<double> rotational_drag; // 8 pi eta r^3 (force length time)
+  std::vector<Motion> motion;
+  std::vector<std::uint8_t> can_bond;
+  std::vector<WallDef> walls;
+  std::size_t disc_count() const { return radius.size(); }
+};
+
+// Memory of one candidate pair, kept from step to step (warm start, bonds). `b` is a disc index,
+// or `wall_flag | w` for wall w. Records are sorted by key().
+struct ContactMemory {
+  static constexpr std::uint32_t wall_flag = 0x80000000u;
+  std::uint32_t a = 0;
+  std::uint32_t b = 0;
+  double normal_force = 0.0;      // R_n (force), > 0 repulsive
+  double tangential_force = 0.0;  // R_t (force)
+  double rolling_torque = 0.0;    // M (force length)
+  double closed_time = 0.0;       // how long the contact has been closed without a break (time)
+  std::uint8_t bonded = 0;
+  std::uint64_t key() const { return (std::uint64_t{a} << 32u) | b; }
+  bool with_wall() const { return (b & wall_flag) != 0; }
+  friend bool operator==(const ContactMemory&, const ContactMemory&) = default;
+};
+
+struct State {
+  double time = 0.0;
+  std::uint64_t step = 0;
+  std::vector<Vec2> position;           // length
+  std::vector<double> angle;            // rad
+  std::vector<Vec2> velocity;           // length / time
+  std::vector<double> angular_velocity; // rad / time
+  std::vector<Vec2> force;              // external force applied by the caller (force)
+  std::vector<double> torque;           // external torque applied by the caller (force length)
+  std::vector<ContactMemory> contacts;  // sorted by key
+  Rng rng;                              // sweep order
+  friend bool operator==(const State&, const State&) = default;
+};
+
+// What one step did. Kept as data; the engine prints nothing.
+struct StepStats {
+  int sweeps = 0;                 // NSGS sweeps used
+  double residual = 0.0;          // final value of eq. (14)'s ratio
+  bool hit_cap = false;           // max_sweeps reached before the tolerance
+  int candidates = 0;             // contact rows solved
+  int closed = 0;                 // closed contacts (R_n above its lower bound)
+  int sliding = 0;                // closed, |R_t| at the Coulomb threshold
+  int rolling = 0;                // closed, |M| at the rolling threshold
+  int cohesive = 0;               // rows with cohesion active (b = 1)
+  int bonds_formed = 0;
+  int bonds_broken = 0;
+  double max_overlap = 0.0;       // max(-gap) over rows at the start of the step (length)
+  double mean_overlap = 0.0;      // mean(-gap) over overlapping rows (length)
+  double kinetic_energy = 0.0;    // after the step
+  double seconds_broad_phase = 0.0;
+  double seconds_contacts = 0.0;
+  double seconds_solve = 0.0;
+  double seconds_integrate = 0.0;
+};
+
+// Force and torque that the contacts exerted on a wall over the last step.
+struct WallLoad {
+  Vec2 force;
+};
+
+class World {
+public:
+  explicit World(const WorldDef& def);
+
+  // Adds a disc and returns its index. Discs are numbered in the order they are added.
+  int add_disc(const DiscDef& disc);
+  int add_wall(const WallDef& wall);
+  // Removes the listed discs; the remaining keep their order and are renumbered densely.
+  // Contact memory of the removed discs is dropped.
+  void remove_discs(std::span<const int> indices);
+
+  // Advances the state by one time step dt (docs/theory.md section 3).
+  void step();
+
+  const Model& model() const { return model_; }
+  const State& state() const { return state_; }
+  // Direct access to the state, e.g. to set external forces or prescribed velocities, or to
+  // restore a checkpoint. The arrays must keep the model's disc count.
+  State& mutable_state() { return state_; }
+  // Settings that may change between steps (not geometry). Use with care: changing them mid-run
+  // is part of the experiment's protocol.
+  WorldDef& mutable_def() { return model_.def; }
+  void set_cohesion_force(double fc) { model_.def.material.cohesion_force = fc; }
+
+  const StepStats& last_stats() const { return stats_; }
+  // Contact rows of the last step (after solving), aligned with state().contacts.
+  std::span<const ContactRow> rows() const { return rows_; }
+
+  // Force each wall received from the contacts in the last step.
+  std::vector<WallLoad> wall_loads() const;
+  // Bonds every contact closed in the last step (the "restore cohesion" operation): returns
+  // the number of bonds made.
+  int bond_closed_contacts();
+
+private:
+  Model model_;
+  State state_;
+  StepStats stats_;
+  // Per-step scratch: rebuilt every step, never part of the state.
+  std::vector<ContactRow> rows_;
+  std::vector<CandidatePair> candidates_;
+  std::vector<ContactMemory> next_memory_;
+  CellList cells_;
+  std::vector<std::uint32_t> order_;
+  std::vector<BodyVelocity> solver_velocity_;
+};
+
+// Whole-state diagnostics.
+double kinetic_energy(const Model& model, const State& state);
+// A 64-bit hash of every byte that defines the state (FNV-1a over the state's arrays).
+std::uint64_t hash_state(const State& state);
+// Gap between disc a and disc b, or wall w when b has ContactMemory::wall_flag, honouring the
+// periodic boundary. Also gives the unit normal from a towards b.
+double contact_gap(const Model& model, std::span<const Vec2> position, std::uint32_t a,
+                   std::uint32_t b, Vec2* normal);
+// Largest overlap (-gap, length) between any two discs or a disc and a wall, found by the broad
+// phase on the current positions.
+double max_overlap(const Model& model, const State& state);
+
+}  // namespace qs

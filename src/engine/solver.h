@@ -1,0 +1,31 @@
+// Nonlinear Gauss-Seidel over the contact rows (docs/theory.md section 4).
+#pragma once
+
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "qs/contact.h"
+#include "qs/rng.h"
+#include "qs/world.h"
+
+namespace qs::detail {
+
+struct SolveResult {
+  int sweeps = 0;
+  double residual = 0.0;
+  bool hit_cap = false;
+};
+
+// Adds the rows' current forces to the body velocities (warm start, eq. 12).
+void apply_row_forces(std::span<const ContactRow> rows, std::span<BodyVelocity> velocity);
+
+// Sweeps the rows in a fresh random order each sweep until eq. (14) holds or max_sweeps.
+SolveResult solve_rows(std::span<ContactRow> rows, std::span<BodyVelocity> velocity,
+                       const SolverSettings& settings, double friction, bool rolling, Rng& rng,
+                       std::vector<std::uint32_t>& order);
+
+// Fisher-Yates shuffle of `order` with the project's generator.
+void shuffle(std::span<std::uint32_t> order, Rng& rng);
+
+}  // namespace qs::detail

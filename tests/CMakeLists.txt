@@ -1,0 +1,9 @@
+include(GoogleTest)
+add_executable(qs_engine_tests
+  engine/broad_phase_test.cpp
+  engine/rng_test.cpp
+  engine/contact_law_test.cpp
+  engine/pile_test.cpp
+)
+target_link_libraries(qs_engine_tests PRIVATE qs_engine GTest::gtest_main)
+gtest_discover_tests(qs_engine_tests DISCOVERY_TIMEOUT 60)

@@ -1,0 +1,47 @@
+// Small scenes shared by the engine tests.
+#pragma once
+
+#include <cmath>
+#include <numbers>
+
+#include "qs/world.h"
+
+namespace qs::test {
+
+inline WallDef floor_at(double y) {
+  return {WallShape::half_plane, {0.0, y}, {0.0, 1.0}, {}};
+}
+inline WallDef left_wall_at(double x) {
+  return {WallShape::half_plane, {x, 0.0}, {1.0, 0.0}, {}};
+}
+inline WallDef right_wall_at(double x) {
+  return {WallShape::half_plane, {x, 0.0}, {-1.0, 0.0}, {}};
+}
+
+// A box of width `width` filled row by row with `count` discs of radii uniform in
+// [r_lo, r_hi] on a jittered lattice of spacing 1.3 (no initial overlap).
+inline void fill_box(World& world, int count, double width, std::uint64_t seed,
+                     double r_lo = 0.4, double r_hi = 0.6) {
+  world.add_wall(floor_at(0.0));
+  world.add_wall(left_wall_at(0.0));
+  world.add_wall(right_wall_at(width));
+  Rng rng(seed);
+  const int per_row = static_cast<int>(width / 1.3);
+  for (int i = 0; i < count; ++i) {
+    DiscDef d;
+    d.radius = rng.uniform(r_lo, r_hi);
+    d.position = {0.65 + 1.3 * (i % per_row) + rng.uniform(-0.04, 0.04),
+                  0.65 + 1.3 * (i / per_row)};
+    world.add_disc(d);
+  }
+}
+
+inline double total_weight(const World& world) {
+  double w = 0.0;
+  for (std::size_t i = 0; i < world.model().disc_count(); ++i) {
+    w += world.model().mass[i] * world.model().gravity_scale[i] * length(world.model().def.gravity);
+  }
+  return w;
+}
+
+}  // namespace qs::test
