@@ -27,12 +27,18 @@ int main(int argc, char** argv) {
   for (int i = 2; i + 1 < argc; i += 2) {
     const std::string key = argv[i];
     const char* v = argv[i + 1];
-    if (key == "--T") total_time = std::atof(v);
-    else if (key == "--dt") dt = std::atof(v);
-    else if (key == "--tol") tol = std::atof(v);
-    else if (key == "--min-sweeps") min_sweeps = std::atol(v);
-    else if (key == "--max-sweeps") max_sweeps = std::atol(v);
-    else if (key == "--seed") seed = std::atol(v);
+    if (key == "--T")
+      total_time = std::atof(v);
+    else if (key == "--dt")
+      dt = std::atof(v);
+    else if (key == "--tol")
+      tol = std::atof(v);
+    else if (key == "--min-sweeps")
+      min_sweeps = std::atol(v);
+    else if (key == "--max-sweeps")
+      max_sweeps = std::atol(v);
+    else if (key == "--seed")
+      seed = std::atol(v);
     else {
       std::fprintf(stderr, "qs_settle2d: unknown option %s\n", key.c_str());
       return 2;
@@ -73,7 +79,8 @@ int main(int argc, char** argv) {
   }
   const std::size_t n = world.model().disc_count();
   double weight = 0.0;
-  for (double m : world.model().mass) weight += m;
+  for (double m : world.model().mass)
+    weight += m;
 
   const long steps = std::lround(total_time / dt);
   double sweeps = 0.0, updates = 0.0;
@@ -86,7 +93,8 @@ int main(int argc, char** argv) {
     updates += static_cast<double>(st.sweeps) * st.candidates;
     capped += st.hit_cap ? 1 : 0;
   }
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const double wall =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   const double r_mean = radius_sum / static_cast<double>(n);
   const auto loads = world.wall_loads();
   std::printf("discs %zu\nsteps %ld\ndt %g\ntolerance %g\n", n, steps, dt, tol);

@@ -44,7 +44,8 @@ int run_demo(const std::filesystem::path& out, int discs, std::uint64_t seed) {
   for (int i = 0; i < discs; ++i) {
     qs::DiscDef d;
     d.radius = rng.uniform(0.4, 0.6);
-    d.position = {0.65 + 1.3 * (i % per_row) + rng.uniform(-0.04, 0.04), 0.65 + 1.3 * (i / per_row)};
+    d.position = {0.65 + 1.3 * (i % per_row) + rng.uniform(-0.04, 0.04),
+                  0.65 + 1.3 * (i / per_row)};
     world.add_disc(d);
   }
   std::error_code ec;
@@ -90,7 +91,8 @@ int run_demo(const std::filesystem::path& out, int discs, std::uint64_t seed) {
   svg << "</svg>\n";
   const auto loads = world.wall_loads();
   double weight = 0.0;
-  for (double m : world.model().mass) weight += m;
+  for (double m : world.model().mass)
+    weight += m;
   std::printf("demo: %d discs, t = %.2f, kinetic energy %.3g, floor force / weight %.5f\n", discs,
               state.time, world.last_stats().kinetic_energy, -loads[0].force.y / weight);
   std::printf("demo: wrote %s/{final.csv,series.csv,pile.svg}\n", out.c_str());

@@ -31,7 +31,7 @@ void find_candidates(const Model& model, std::span<const Vec2> position, double 
                      CellList& cells, std::vector<CandidatePair>& out);
 
 // The same set by testing every pair: the oracle for tests.
-void find_candidates_brute_force(const Model& model, std::span<const Vec2> position,
-                                 double cutoff, std::vector<CandidatePair>& out);
+void find_candidates_brute_force(const Model& model, std::span<const Vec2> position, double cutoff,
+                                 std::vector<CandidatePair>& out);
 
 }  // namespace qs

@@ -18,14 +18,14 @@ struct BodyVelocity {
 struct ContactRow {
   std::uint32_t a = 0;
   std::uint32_t b = 0;
-  Vec2 n;                    // unit normal from a to b
-  double gap = 0.0;          // gap at the start of the step (length), < 0 is overlap
-  double bias = 0.0;         // max(gap, 0) / dt (length / time), eq. (8)
-  double ra = 0.0;           // lever arm of a (its radius)
-  double rb = 0.0;           // lever arm of b (its radius; 0 for a wall)
+  Vec2 n;             // unit normal from a to b
+  double gap = 0.0;   // gap at the start of the step (length), < 0 is overlap
+  double bias = 0.0;  // max(gap, 0) / dt (length / time), eq. (8)
+  double ra = 0.0;    // lever arm of a (its radius)
+  double rb = 0.0;    // lever arm of b (its radius; 0 for a wall)
   // Inverse masses and inertias, times dt: velocity change per unit force.
-  double wa = 0.0, wb = 0.0;    // dt / m
-  double ia = 0.0, ib = 0.0;    // dt / I
+  double wa = 0.0, wb = 0.0;  // dt / m
+  double ia = 0.0, ib = 0.0;  // dt / I
   // Effective "stiffness" of each row: force per unit velocity, m_eff / dt (eqs. 5-7).
   double kn = 0.0;
   double kt = 0.0;

@@ -27,7 +27,7 @@ constexpr std::uint64_t derive_seed(std::uint64_t base, std::uint64_t purpose,
 }
 
 class Rng {
-public:
+ public:
   Rng() : Rng(0) {}
   explicit Rng(std::uint64_t seed, std::uint64_t stream = 0x14057b7ef767814fULL) {
     state_ = 0;
@@ -81,7 +81,7 @@ public:
 
   friend bool operator==(const Rng&, const Rng&) = default;
 
-private:
+ private:
   std::uint64_t state_;
   std::uint64_t inc_;
 };

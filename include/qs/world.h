@@ -28,14 +28,14 @@ enum class Motion : std::uint8_t {
 };
 
 struct DiscDef {
-  Vec2 position;                   // length
-  double radius = 0.5;             // length, > 0
-  double density = 1.0;            // mass per area (2D), > 0; mass = density * pi * r^2
-  double angle = 0.0;              // rad
-  Vec2 velocity;                   // length / time
-  double angular_velocity = 0.0;   // rad / time
+  Vec2 position;                  // length
+  double radius = 0.5;            // length, > 0
+  double density = 1.0;           // mass per area (2D), > 0; mass = density * pi * r^2
+  double angle = 0.0;             // rad
+  Vec2 velocity;                  // length / time
+  double angular_velocity = 0.0;  // rad / time
   Motion motion = Motion::dynamic;
-  bool can_bond = true;            // false: contacts of this disc never carry a bond
+  bool can_bond = true;  // false: contacts of this disc never carry a bond
 };
 
 enum class WallShape : std::uint8_t {
@@ -45,9 +45,9 @@ enum class WallShape : std::uint8_t {
 
 struct WallDef {
   WallShape shape = WallShape::half_plane;
-  Vec2 point;              // a point on the wall surface (length); the segment's first end
-  Vec2 normal{0.0, 1.0};   // half plane: unit normal pointing into the free side
-  Vec2 end;                // segment: second end point (length)
+  Vec2 point;             // a point on the wall surface (length); the segment's first end
+  Vec2 normal{0.0, 1.0};  // half plane: unit normal pointing into the free side
+  Vec2 end;               // segment: second end point (length)
 };
 
 // Contact law parameters (docs/theory.md section 2). One material for all pairs.
@@ -65,12 +65,12 @@ enum class CohesionMode : std::uint8_t {
 };
 
 struct SolverSettings {
-  double dt = 1e-3;              // time step (time), > 0
-  double tolerance = 1e-4;       // global relative criterion eq. (14), > 0
-  int min_sweeps = 20;           // >= 1
-  int max_sweeps = 10000;        // >= min_sweeps
-  std::uint64_t seed = 1;        // seeds the sweep-order generator
-  double skin = 0.0;             // extra candidate distance (length) beyond eq. (16), >= 0
+  double dt = 1e-3;         // time step (time), > 0
+  double tolerance = 1e-4;  // global relative criterion eq. (14), > 0
+  int min_sweeps = 20;      // >= 1
+  int max_sweeps = 10000;   // >= min_sweeps
+  std::uint64_t seed = 1;   // seeds the sweep-order generator
+  double skin = 0.0;        // extra candidate distance (length) beyond eq. (16), >= 0
 };
 
 struct WorldDef {
@@ -82,20 +82,20 @@ struct WorldDef {
   double x_max = 0.0;
   Material material;
   CohesionMode cohesion = CohesionMode::all_in_range;
-  double bond_time = 1e300;      // tau_bond (time): closed this long, a contact bonds
+  double bond_time = 1e300;  // tau_bond (time): closed this long, a contact bonds
   SolverSettings solver;
 };
 
 // Fixed once built (changes only through World's add/remove calls). Arrays are (discs x 1).
 struct Model {
   WorldDef def;
-  std::vector<double> radius;          // length
-  std::vector<double> density;         // mass / area
-  std::vector<double> mass;            // mass
-  std::vector<double> inertia;         // mass length^2, m r^2 / 2
-  std::vector<double> gravity_scale;   // 1 - rho_f / rho (buoyancy)
-  std::vector<double> drag;            // linear Stokes coefficient 6 pi eta r (force time / length)
-  std::vector<double> rotational_drag; // 8 pi eta r^3 (force length time)
+  std::vector<double> radius;         // length
+  std::vector<double> density;        // mass / area
+  std::vector<double> mass;           // mass
+  std::vector<double> inertia;        // mass length^2, m r^2 / 2
+  std::vector<double> gravity_scale;  // 1 - rho_f / rho (buoyancy)
+  std::vector<double> drag;           // linear Stokes coefficient 6 pi eta r (force time / length)
+  std::vector<double> rotational_drag;  // 8 pi eta r^3 (force length time)
   std::vector<Motion> motion;
   std::vector<std::uint8_t> can_bond;
   std::vector<WallDef> walls;
@@ -121,32 +121,32 @@ struct ContactMemory {
 struct State {
   double time = 0.0;
   std::uint64_t step = 0;
-  std::vector<Vec2> position;           // length
-  std::vector<double> angle;            // rad
-  std::vector<Vec2> velocity;           // length / time
-  std::vector<double> angular_velocity; // rad / time
-  std::vector<Vec2> force;              // external force applied by the caller (force)
-  std::vector<double> torque;           // external torque applied by the caller (force length)
-  std::vector<ContactMemory> contacts;  // sorted by key
-  Rng rng;                              // sweep order
+  std::vector<Vec2> position;            // length
+  std::vector<double> angle;             // rad
+  std::vector<Vec2> velocity;            // length / time
+  std::vector<double> angular_velocity;  // rad / time
+  std::vector<Vec2> force;               // external force applied by the caller (force)
+  std::vector<double> torque;            // external torque applied by the caller (force length)
+  std::vector<ContactMemory> contacts;   // sorted by key
+  Rng rng;                               // sweep order
   friend bool operator==(const State&, const State&) = default;
 };
 
 // What one step did. Kept as data; the engine prints nothing.
 struct StepStats {
-  int sweeps = 0;                 // NSGS sweeps used
-  double residual = 0.0;          // final value of eq. (14)'s ratio
-  bool hit_cap = false;           // max_sweeps reached before the tolerance
-  int candidates = 0;             // contact rows solved
-  int closed = 0;                 // closed contacts (R_n above its lower bound)
-  int sliding = 0;                // closed, |R_t| at the Coulomb threshold
-  int rolling = 0;                // closed, |M| at the rolling threshold
-  int cohesive = 0;               // rows with cohesion active (b = 1)
+  int sweeps = 0;         // NSGS sweeps used
+  double residual = 0.0;  // final value of eq. (14)'s ratio
+  bool hit_cap = false;   // max_sweeps reached before the tolerance
+  int candidates = 0;     // contact rows solved
+  int closed = 0;         // closed contacts (R_n above its lower bound)
+  int sliding = 0;        // closed, |R_t| at the Coulomb threshold
+  int rolling = 0;        // closed, |M| at the rolling threshold
+  int cohesive = 0;       // rows with cohesion active (b = 1)
   int bonds_formed = 0;
   int bonds_broken = 0;
-  double max_overlap = 0.0;       // max(-gap) over rows at the start of the step (length)
-  double mean_overlap = 0.0;      // mean(-gap) over overlapping rows (length)
-  double kinetic_energy = 0.0;    // after the step
+  double max_overlap = 0.0;     // max(-gap) over rows at the start of the step (length)
+  double mean_overlap = 0.0;    // mean(-gap) over overlapping rows (length)
+  double kinetic_energy = 0.0;  // after the step
   double seconds_broad_phase = 0.0;
   double seconds_contacts = 0.0;
   double seconds_solve = 0.0;
@@ -159,7 +159,7 @@ struct WallLoad {
 };
 
 class World {
-public:
+ public:
   explicit World(const WorldDef& def);
 
   // Adds a disc and returns its index. Discs are numbered in the order they are added.
@@ -192,7 +192,7 @@ public:
   // the number of bonds made.
   int bond_closed_contacts();
 
-private:
+ private:
   Model model_;
   State state_;
   StepStats stats_;

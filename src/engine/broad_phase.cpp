@@ -62,8 +62,8 @@ void find_candidates(const Model& model, std::span<const Vec2> position, double 
   std::uint32_t nx = 1, ny = 1;
   double hx = h;
   for (;;) {
-    const double cx = width > 0.0 ? std::max(1.0, std::floor(width / h))
-                                  : std::floor((x_hi - x_lo) / h) + 1.0;
+    const double cx =
+        width > 0.0 ? std::max(1.0, std::floor(width / h)) : std::floor((x_hi - x_lo) / h) + 1.0;
     const double cy = std::floor((y_hi - y_lo) / h) + 1.0;
     if (cx * cy <= 4.0 * count + 64.0) {
       nx = static_cast<std::uint32_t>(cx);
@@ -86,11 +86,13 @@ void find_candidates(const Model& model, std::span<const Vec2> position, double 
     cells.cell_of[i] = c;
     ++cells.cell_start[c + 1];
   }
-  for (std::uint32_t c = 0; c < cell_count; ++c) cells.cell_start[c + 1] += cells.cell_start[c];
+  for (std::uint32_t c = 0; c < cell_count; ++c)
+    cells.cell_start[c + 1] += cells.cell_start[c];
   {
     std::vector<std::uint32_t>& fill = cells.scratch;
     fill.assign(cells.cell_start.begin(), cells.cell_start.end() - 1);
-    for (std::uint32_t i = 0; i < count; ++i) cells.body_of[fill[cells.cell_of[i]]++] = i;
+    for (std::uint32_t i = 0; i < count; ++i)
+      cells.body_of[fill[cells.cell_of[i]]++] = i;
   }
 
   std::vector<std::uint32_t>& near = cells.scratch;
@@ -130,13 +132,14 @@ void find_candidates(const Model& model, std::span<const Vec2> position, double 
       }
     }
     std::sort(near.begin(), near.end());
-    for (std::uint32_t b : near) out.push_back({a, b});
+    for (std::uint32_t b : near)
+      out.push_back({a, b});
     append_wall_candidates(model, a, position[a], cutoff, out);
   }
 }
 
-void find_candidates_brute_force(const Model& model, std::span<const Vec2> position,
-                                 double cutoff, std::vector<CandidatePair>& out) {
+void find_candidates_brute_force(const Model& model, std::span<const Vec2> position, double cutoff,
+                                 std::vector<CandidatePair>& out) {
   const auto count = static_cast<std::uint32_t>(model.disc_count());
   const double width = detail::periodic_width(model.def);
   for (std::uint32_t a = 0; a < count; ++a) {

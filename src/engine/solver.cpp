@@ -74,7 +74,8 @@ SolveResult sweep_until_converged(std::span<ContactRow> rows, std::span<BodyVelo
   SolveResult result;
   if (rows.empty()) return result;
   order.resize(rows.size());
-  for (std::uint32_t k = 0; k < order.size(); ++k) order[k] = k;
+  for (std::uint32_t k = 0; k < order.size(); ++k)
+    order[k] = k;
   for (int sweep = 1; sweep <= settings.max_sweeps; ++sweep) {
     shuffle(order, rng);
     double change_sum = 0.0;
@@ -103,7 +104,8 @@ void shuffle(std::span<std::uint32_t> order, Rng& rng) {
 }
 
 void apply_row_forces(std::span<const ContactRow> rows, std::span<BodyVelocity> velocity) {
-  for (const ContactRow& row : rows) apply_change(row, row.rn, row.rt, row.m, velocity);
+  for (const ContactRow& row : rows)
+    apply_change(row, row.rn, row.rt, row.m, velocity);
 }
 
 SolveResult solve_rows(std::span<ContactRow> rows, std::span<BodyVelocity> velocity,

@@ -70,7 +70,8 @@ void World::remove_discs(std::span<const int> indices) {
   }
   std::vector<std::uint32_t> new_index(count, 0);
   std::uint32_t next = 0;
-  for (std::size_t i = 0; i < count; ++i) new_index[i] = removed[i] ? 0xffffffffu : next++;
+  for (std::size_t i = 0; i < count; ++i)
+    new_index[i] = removed[i] ? 0xffffffffu : next++;
 
   erase_indices(model_.radius, removed);
   erase_indices(model_.density, removed);
@@ -133,8 +134,7 @@ void World::step() {
   // 2. Contact rows: geometry, effective masses, bounds; memory carried over by key.
   start = Clock::now();
   auto inverse_mass = [&](std::uint32_t i) {
-    return model_.motion[i] == Motion::dynamic ? dt / (model_.mass[i] + dt * model_.drag[i])
-                                               : 0.0;
+    return model_.motion[i] == Motion::dynamic ? dt / (model_.mass[i] + dt * model_.drag[i]) : 0.0;
   };
   auto inverse_inertia = [&](std::uint32_t i) {
     return model_.motion[i] == Motion::dynamic
@@ -152,7 +152,8 @@ void World::step() {
     mem.a = pair.a;
     mem.b = pair.b;
     const std::uint64_t key = mem.key();
-    while (old < memory.size() && memory[old].key() < key) ++old;
+    while (old < memory.size() && memory[old].key() < key)
+      ++old;
     if (old < memory.size() && memory[old].key() == key) mem = memory[old];
 
     ContactRow row;
@@ -172,9 +173,8 @@ void World::step() {
     row.kt = 1.0 / (row.wa + row.wb + row.ra * row.ra * row.ia + row.rb * row.rb * row.ib);
     row.kr = row.ia + row.ib > 0.0 ? 1.0 / (row.ia + row.ib) : 0.0;
     const bool can_bond = model_.can_bond[pair.a] && (wall || model_.can_bond[pair.b]);
-    const bool cohesive =
-        cohesion_on && can_bond && row.gap < material.cohesion_range &&
-        (def.cohesion == CohesionMode::all_in_range || mem.bonded);
+    const bool cohesive = cohesion_on && can_bond && row.gap < material.cohesion_range &&
+                          (def.cohesion == CohesionMode::all_in_range || mem.bonded);
     row.shift = cohesive ? material.cohesion_force : 0.0;
     row.lower = -row.shift;
     const double r_red = wall ? row.ra : row.ra * row.rb / (row.ra + row.rb);

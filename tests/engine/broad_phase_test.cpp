@@ -11,7 +11,8 @@ namespace {
 
 std::vector<std::uint64_t> keys(const std::vector<CandidatePair>& pairs) {
   std::vector<std::uint64_t> k;
-  for (const auto& p : pairs) k.push_back((std::uint64_t{p.a} << 32u) | p.b);
+  for (const auto& p : pairs)
+    k.push_back((std::uint64_t{p.a} << 32u) | p.b);
   return k;
 }
 
@@ -40,7 +41,8 @@ TEST(BroadPhase, MatchesBruteForceInABox) {
       d.position = {rng.uniform(-5.0, 25.0), rng.uniform(0.0, 18.0)};
       world.add_disc(d);
     }
-    for (double cutoff : {0.0, 0.05, 0.7}) expect_same_as_brute_force(world, cutoff);
+    for (double cutoff : {0.0, 0.05, 0.7})
+      expect_same_as_brute_force(world, cutoff);
   }
 }
 
@@ -59,7 +61,8 @@ TEST(BroadPhase, MatchesBruteForceWithPeriodicX) {
       d.position = {rng.uniform(def.x_min, def.x_max), rng.uniform(0.0, 40.0)};
       world.add_disc(d);
     }
-    for (double cutoff : {0.0, 0.1, 0.4}) expect_same_as_brute_force(world, cutoff);
+    for (double cutoff : {0.0, 0.1, 0.4})
+      expect_same_as_brute_force(world, cutoff);
   }
 }
 

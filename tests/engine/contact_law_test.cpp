@@ -41,16 +41,17 @@ InclineResult roll_down_incline(double theta, double mu, double mu_r, double T =
   d.position = 0.5 * normal;
   world.add_disc(d);
   const int steps = static_cast<int>(std::lround(T / def.solver.dt));
-  for (int s = 0; s < steps; ++s) world.step();
+  for (int s = 0; s < steps; ++s)
+    world.step();
   const Vec2 down_slope{-std::cos(theta), -std::sin(theta)};
   const State& st = world.state();
   // Implicit Euler with a constant acceleration a gives v(T) = a T exactly.
   InclineResult r;
   r.speed = dot(st.velocity[0], down_slope);
   r.acceleration = r.speed / st.time;
-  // Contact-point velocity along the slope: v + omega r (omega < 0 rolls down a slope that
-  // falls towards -x).
-  r.slip = r.speed + st.angular_velocity[0] * d.radius;
+  // Contact-point velocity along the slope: the contact point sits at x - r n, so its velocity
+  // is v - omega r rot90(n), and rot90(n) is the down-slope direction.
+  r.slip = r.speed - st.angular_velocity[0] * d.radius;
   return r;
 }
 
@@ -115,7 +116,8 @@ ChainResult hang_chain(int n, double weight_over_cohesion, double T) {
   const double weight = world.model().mass[0] * n;
   world.set_cohesion_force(weight / weight_over_cohesion);
   const int steps = static_cast<int>(std::lround(T / def.solver.dt));
-  for (int s = 0; s < steps; ++s) world.step();
+  for (int s = 0; s < steps; ++s)
+    world.step();
   const State& st = world.state();
   ChainResult res{};
   res.top_gap = top - (st.position[0].y + r);
@@ -123,7 +125,8 @@ ChainResult hang_chain(int n, double weight_over_cohesion, double T) {
     const double gap = st.position[k - 1].y - st.position[k].y - 2.0 * r;
     res.max_lower_gap = std::max(res.max_lower_gap, gap);
   }
-  for (int k = 0; k < n; ++k) res.max_speed = std::max(res.max_speed, length(st.velocity[k]));
+  for (int k = 0; k < n; ++k)
+    res.max_speed = std::max(res.max_speed, length(st.velocity[k]));
   return res;
 }
 
@@ -184,7 +187,8 @@ TEST(Cohesion, WeakPullDoesNotDetach) {
   d.position = {0.0, 0.5};
   world.add_disc(d);
   world.mutable_state().force[0] = {0.0, 0.99};
-  for (int s = 0; s < 2000; ++s) world.step();
+  for (int s = 0; s < 2000; ++s)
+    world.step();
   EXPECT_LT(std::abs(world.state().position[0].y - 0.5), 1e-9);
 }
 
@@ -206,7 +210,8 @@ TEST(Collision, HeadOnIsPerfectlyInelasticAndConservesMomentum) {
   world.add_disc(b);
   const double ma = world.model().mass[0], mb = world.model().mass[1];
   const double p0 = ma * a.velocity.x + mb * b.velocity.x;
-  for (int s = 0; s < 400; ++s) world.step();
+  for (int s = 0; s < 400; ++s)
+    world.step();
   const State& st = world.state();
   const double p1 = ma * st.velocity[0].x + mb * st.velocity[1].x;
   EXPECT_NEAR(p1, p0, 1e-14 * (ma + mb));

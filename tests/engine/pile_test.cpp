@@ -9,25 +9,28 @@
 namespace qs {
 namespace {
 
+// Periodic in x, so that no frictional side wall shares the load: then statics fixes the floor
+// force at the weight, whatever frictional history the pile has.
 TEST(Pile, FloorCarriesTheWeightAndOverlapStaysSmall) {
   WorldDef def;
   def.solver.dt = 0.01;
   def.solver.tolerance = 1e-4;
   def.solver.min_sweeps = 1;
+  def.periodic_x = true;
+  def.x_min = 0.0;
+  def.x_max = 13.0;
   World world(def);
-  test::fill_box(world, 240, 12.0, 5);
-  for (int s = 0; s < 2500; ++s) world.step();
+  test::fill_box(world, 240, 13.0, 5, 0.4, 0.6, false);
+  for (int s = 0; s < 2500; ++s)
+    world.step();
   // Tighten the tolerance for the measurement: static forces need a converged solve.
   world.mutable_def().solver.tolerance = 1e-8;
-  for (int s = 0; s < 20; ++s) world.step();
+  for (int s = 0; s < 20; ++s)
+    world.step();
   const double weight = test::total_weight(world);
   const auto loads = world.wall_loads();
   EXPECT_NEAR(-loads[0].force.y / weight, 1.0, 1e-3);
-  // Side walls are vertical: they carry no vertical load beyond friction, which the floor's
-  // balance already includes; total vertical wall force equals the weight.
-  double vertical = 0.0;
-  for (const auto& l : loads) vertical += -l.force.y;
-  EXPECT_NEAR(vertical / weight, 1.0, 1e-3);
+  EXPECT_NEAR(loads[0].force.x / weight, 0.0, 1e-3);  // no net shear on the floor
   EXPECT_LT(world.last_stats().kinetic_energy, 1e-6 * weight);
   // Documented overlap tolerance: 1 % of the mean radius (docs/theory.md section 6).
   EXPECT_LT(max_overlap(world.model(), world.state()), 0.01 * 0.5);
@@ -89,7 +92,8 @@ std::uint64_t hash_after(int steps, std::uint64_t seed) {
   def.material.cohesion_range = 0.01;
   World world(def);
   test::fill_box(world, 120, 8.0, 4);
-  for (int s = 0; s < steps; ++s) world.step();
+  for (int s = 0; s < steps; ++s)
+    world.step();
   return hash_state(world.state());
 }
 
@@ -104,7 +108,8 @@ TEST(Determinism, CopiedWorldContinuesIdentically) {
   def.solver.dt = 0.01;
   World a(def);
   test::fill_box(a, 100, 8.0, 3);
-  for (int s = 0; s < 100; ++s) a.step();
+  for (int s = 0; s < 100; ++s)
+    a.step();
   World b = a;
   for (int s = 0; s < 100; ++s) {
     a.step();

@@ -14,15 +14,18 @@ TEST(Rng, MatchesPcg32ReferenceSequence) {
   Rng rng(42, 54);
   const std::uint32_t expected[] = {0xa15c02b7u, 0x7b47f409u, 0xba1d3330u,
                                     0x83d2f293u, 0xbfa4784bu, 0xcbed606eu};
-  for (std::uint32_t e : expected) EXPECT_EQ(rng.next_u32(), e);
+  for (std::uint32_t e : expected)
+    EXPECT_EQ(rng.next_u32(), e);
 }
 
 TEST(Rng, UniformBelowIsUnbiased) {
   // 7 bins, 70000 draws: each count is binomial(70000, 1/7), sd ~ 92.6. Five sd either way.
   Rng rng(7);
   int bins[7] = {};
-  for (int i = 0; i < 70000; ++i) ++bins[rng.uniform_below(7)];
-  for (int b : bins) EXPECT_NEAR(b, 10000, 463);
+  for (int i = 0; i < 70000; ++i)
+    ++bins[rng.uniform_below(7)];
+  for (int b : bins)
+    EXPECT_NEAR(b, 10000, 463);
 }
 
 TEST(Rng, UniformRealIsInUnitIntervalWithMeanOneHalf) {
@@ -41,14 +44,17 @@ TEST(Rng, UniformRealIsInUnitIntervalWithMeanOneHalf) {
 
 TEST(Rng, ShuffleIsAPermutationAndSeedDetermined) {
   std::vector<std::uint32_t> a(100), b(100);
-  for (std::uint32_t i = 0; i < 100; ++i) a[i] = b[i] = i;
+  for (std::uint32_t i = 0; i < 100; ++i)
+    a[i] = b[i] = i;
   Rng r1(11), r2(11);
   detail::shuffle(a, r1);
   detail::shuffle(b, r2);
   EXPECT_EQ(a, b);
   std::vector<int> seen(100, 0);
-  for (auto v : a) ++seen[v];
-  for (int s : seen) EXPECT_EQ(s, 1);
+  for (auto v : a)
+    ++seen[v];
+  for (int s : seen)
+    EXPECT_EQ(s, 1);
   // Every position is equally likely to receive element 0: over 7000 shuffles of 7 elements,
   // each position count is binomial(7000, 1/7), sd ~ 29.3.
   int where[7] = {};
@@ -60,7 +66,8 @@ TEST(Rng, ShuffleIsAPermutationAndSeedDetermined) {
       if (p[i] == 0) ++where[i];
     }
   }
-  for (int w : where) EXPECT_NEAR(w, 1000, 147);
+  for (int w : where)
+    EXPECT_NEAR(w, 1000, 147);
 }
 
 TEST(Rng, DerivedSeedsDiffer) {

@@ -20,11 +20,14 @@ inline WallDef right_wall_at(double x) {
 
 // A box of width `width` filled row by row with `count` discs of radii uniform in
 // [r_lo, r_hi] on a jittered lattice of spacing 1.3 (no initial overlap).
-inline void fill_box(World& world, int count, double width, std::uint64_t seed,
-                     double r_lo = 0.4, double r_hi = 0.6) {
+// With side_walls false the world must be periodic in x over [0, width).
+inline void fill_box(World& world, int count, double width, std::uint64_t seed, double r_lo = 0.4,
+                     double r_hi = 0.6, bool side_walls = true) {
   world.add_wall(floor_at(0.0));
-  world.add_wall(left_wall_at(0.0));
-  world.add_wall(right_wall_at(width));
+  if (side_walls) {
+    world.add_wall(left_wall_at(0.0));
+    world.add_wall(right_wall_at(width));
+  }
   Rng rng(seed);
   const int per_row = static_cast<int>(width / 1.3);
   for (int i = 0; i < count; ++i) {
