@@ -1,4 +1,4 @@
-// The hot per-contact record the solver works on (docs/theory.md sections 2 and 4).
+// The hot per-contact record the solver works on (docs/theory.md sections 3 and 4).
 #pragma once
 
 #include <cstdint>
@@ -26,7 +26,7 @@ struct ContactRow {
   // Inverse masses and inertias, times dt: velocity change per unit force.
   double wa = 0.0, wb = 0.0;  // dt / m
   double ia = 0.0, ib = 0.0;  // dt / I
-  // Effective "stiffness" of each row: force per unit velocity, m_eff / dt (eqs. 5-7).
+  // Effective "stiffness" of each row: force per unit velocity, m_eff / dt (eq. 4).
   double kn = 0.0;
   double kt = 0.0;
   double kr = 0.0;

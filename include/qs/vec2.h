@@ -49,7 +49,7 @@ inline double cross(Vec2 a, Vec2 b) {
 inline double length(Vec2 a) {
   return std::sqrt(dot(a, a));
 }
-// Rotation by +90 degrees: the tangent t = rot90(n) of docs/theory.md eq. (3).
+// Rotation by +90 degrees: the tangent t = rot90(n) of docs/theory.md eq. (2).
 inline Vec2 rot90(Vec2 a) {
   return {-a.y, a.x};
 }

@@ -50,7 +50,7 @@ struct WallDef {
   Vec2 end;               // segment: second end point (length)
 };
 
-// Contact law parameters (docs/theory.md section 2). One material for all pairs.
+// Contact law parameters (docs/theory.md section 3). One material for all pairs.
 struct Material {
   double friction = 0.3;          // Coulomb coefficient mu, >= 0
   double rolling_friction = 0.0;  // mu_r, >= 0; threshold |M| <= mu_r r_red (R_n + b F_c)
@@ -58,7 +58,7 @@ struct Material {
   double cohesion_range = 0.0;    // d_c, length, >= 0
 };
 
-// Which contacts are cohesive (docs/theory.md section 2.4).
+// Which contacts are cohesive (docs/theory.md section 3.2).
 enum class CohesionMode : std::uint8_t {
   all_in_range = 0,  // every pair with gap < d_c attracts with F_c (preparation, settling)
   bonded = 1,        // only pairs whose persistent `bonded` flag is set (living quicksand)
@@ -70,7 +70,7 @@ struct SolverSettings {
   int min_sweeps = 20;      // >= 1
   int max_sweeps = 10000;   // >= min_sweeps
   std::uint64_t seed = 1;   // seeds the sweep-order generator
-  double skin = 0.0;        // extra candidate distance (length) beyond eq. (16), >= 0
+  double skin = 0.0;        // extra candidate distance (length) beyond eq. (15), >= 0
 };
 
 struct WorldDef {
@@ -169,7 +169,7 @@ class World {
   // Contact memory of the removed discs is dropped.
   void remove_discs(std::span<const int> indices);
 
-  // Advances the state by one time step dt (docs/theory.md section 3).
+  // Advances the state by one time step dt (docs/theory.md section 2).
   void step();
 
   const Model& model() const { return model_; }

@@ -17,7 +17,7 @@ struct SolveResult {
   bool hit_cap = false;
 };
 
-// Adds the rows' current forces to the body velocities (warm start, eq. 12).
+// Adds the rows' current forces to the body velocities (warm start, eq. 13).
 void apply_row_forces(std::span<const ContactRow> rows, std::span<BodyVelocity> velocity);
 
 // Sweeps the rows in a fresh random order each sweep until eq. (14) holds or max_sweeps.

@@ -1,4 +1,4 @@
-// World: the time step of docs/theory.md section 3 as a list of stages.
+// World: the time step of docs/theory.md section 2 as a list of stages.
 #include "qs/world.h"
 
 #include <algorithm>
@@ -114,7 +114,7 @@ void World::step() {
   const double width = detail::periodic_width(def);
   stats_ = StepStats{};
 
-  // 1. Candidate pairs, eq. (16): gap below d_c plus what can close within the step.
+  // 1. Candidate pairs, eq. (15): gap below d_c plus what can close within the step.
   auto start = Clock::now();
   double speed_bound = 0.0;
   for (std::uint32_t i = 0; i < count; ++i) {
@@ -195,7 +195,7 @@ void World::step() {
   stats_.candidates = static_cast<int>(rows_.size());
   stats_.seconds_contacts = seconds_since(start);
 
-  // 3. Free velocities, eq. (6): gravity with buoyancy, external loads, implicit drag.
+  // 3. Free velocities, eq. (5): gravity with buoyancy, external loads, implicit drag.
   start = Clock::now();
   solver_velocity_.resize(count + 1);
   for (std::uint32_t i = 0; i < count; ++i) {
