@@ -34,6 +34,14 @@ add_library(qs_engine
 )
 target_include_directories(qs_engine PUBLIC include)
 
+add_library(qs_experiments
+  src/experiments/deposition.cpp
+  src/experiments/loose_ends.cpp
+  src/experiments/relax.cpp
+  src/experiments/volume_fraction.cpp
+)
+target_link_libraries(qs_experiments PUBLIC qs_engine)
+
 add_executable(quicksand apps/quicksand/main.cpp)
 target_link_libraries(quicksand PRIVATE qs_engine)
 

@@ -7,3 +7,9 @@ add_executable(qs_engine_tests
 )
 target_link_libraries(qs_engine_tests PRIVATE qs_engine GTest::gtest_main)
 gtest_discover_tests(qs_engine_tests DISCOVERY_TIMEOUT 60)
+
+add_executable(qs_experiments_tests
+  experiments/preparation_test.cpp
+)
+target_link_libraries(qs_experiments_tests PRIVATE qs_experiments GTest::gtest_main)
+gtest_discover_tests(qs_experiments_tests DISCOVERY_TIMEOUT 60)

@@ -1,0 +1,125 @@
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <set>
+
+#include "qs/experiments/sample.h"
+
+namespace qs::prep {
+namespace {
+
+std::set<int> as_set(const std::vector<int>& v) { return {v.begin(), v.end()}; }
+
+// A chain 0-1-2-3-4 with nothing else: the ends are loose, then the new ends, ... until one
+// isolated node is left (coordination 0, which is not a loose end).
+TEST(LooseEnds, ChainIsEatenFromBothEndsDownToOneNode) {
+  ContactGraph g;
+  g.nodes = 5;
+  g.edges = {{0, 1}, {1, 2}, {2, 3}, {3, 4}};
+  const auto removed = remove_loose_ends(g, 1);
+  EXPECT_EQ(removed.size(), 4u);
+  EXPECT_EQ(as_set(removed).size(), 4u);
+}
+
+// A chain standing on a foot that touches two walls: the free end goes, then the next, down to
+// the foot, which keeps its two wall contacts.
+TEST(LooseEnds, ChainOnTheFloorKeepsAFootWithTwoWallContacts) {
+  ContactGraph g;
+  g.nodes = 4;
+  g.edges = {{0, 1}, {1, 2}, {2, 3}};
+  g.wall_contacts = {2, 0, 0, 0};
+  EXPECT_EQ(as_set(remove_loose_ends(g, 3)), (std::set<int>{1, 2, 3}));
+}
+
+// A tree: root 0 on two walls, branches 0-1-2, 1-3, 0-4-5. All but the root are loose.
+TEST(LooseEnds, TreeLosesEveryBranch) {
+  ContactGraph g;
+  g.nodes = 6;
+  g.edges = {{0, 1}, {1, 2}, {1, 3}, {0, 4}, {4, 5}};
+  g.wall_contacts = {2, 0, 0, 0, 0, 0};
+  EXPECT_EQ(as_set(remove_loose_ends(g, 5)), (std::set<int>{1, 2, 3, 4, 5}));
+}
+
+// A loop 0-1-2-3-0 with branches 2-4-5 and 0-6: exactly the branches go, the cycle stays.
+TEST(LooseEnds, LoopStaysBranchesGo) {
+  ContactGraph g;
+  g.nodes = 7;
+  g.edges = {{0, 1}, {1, 2}, {2, 3}, {3, 0}, {2, 4}, {4, 5}, {0, 6}};
+  for (std::uint64_t seed : {1u, 2u, 3u, 4u}) {
+    EXPECT_EQ(as_set(remove_loose_ends(g, seed)), (std::set<int>{4, 5, 6})) << seed;
+  }
+}
+
+TEST(LooseEnds, StopsWhenTheCallbackSaysSo) {
+  ContactGraph g;
+  g.nodes = 7;
+  g.edges = {{0, 1}, {1, 2}, {2, 3}, {3, 0}, {2, 4}, {4, 5}, {0, 6}};
+  int calls = 0;
+  const auto removed = remove_loose_ends(g, 1, [&](int) { return ++calls < 2; });
+  EXPECT_EQ(removed.size(), 2u);
+}
+
+TEST(VolumeFraction, BandAreaOfADiscIsExact) {
+  const double r = 0.5, a = std::numbers::pi * r * r;
+  EXPECT_NEAR(disc_area_in_band(0.0, r, -1.0, 1.0), a, 1e-15);
+  EXPECT_NEAR(disc_area_in_band(0.0, r, 0.0, 1.0), 0.5 * a, 1e-15);
+  EXPECT_NEAR(disc_area_in_band(0.0, r, 2.0, 3.0), 0.0, 1e-15);
+  // A band of half-height r/2 around the centre: 2 (r^2 asin(1/2) + (r/2) sqrt(3) r / 2).
+  const double expected = 2.0 * (r * r * std::asin(0.5) + 0.5 * r * std::sqrt(0.75) * r);
+  EXPECT_NEAR(disc_area_in_band(0.0, r, -0.25, 0.25), expected, 1e-14);
+}
+
+TEST(VolumeFraction, SquareLatticeGivesPiOverFour) {
+  // Discs of radius 0.5 on a unit square lattice, 20 wide and 30 high: whole = pi/4 and the
+  // bulk band (whole rows) pi/4 too.
+  std::vector<Vec2> pos;
+  std::vector<double> rad;
+  for (int row = 0; row < 30; ++row) {
+    for (int col = 0; col < 20; ++col) {
+      pos.push_back({col + 0.5, row + 0.5});
+      rad.push_back(0.5);
+    }
+  }
+  const VolumeFraction vf = measure_volume_fraction(pos, rad, 20.0, 2.0, 5.0);
+  EXPECT_NEAR(vf.surface_height, 30.0, 1e-12);
+  EXPECT_NEAR(vf.whole, std::numbers::pi / 4.0, 1e-12);
+  EXPECT_NEAR(vf.bulk, std::numbers::pi / 4.0, 1e-12);
+}
+
+TEST(Deposition, GrainsTouchWithoutOverlapAndFormALooseDeposit) {
+  DepositionParams p;
+  p.grains = 1500;
+  p.width = 40.0;
+  const auto discs = deposit_ballistic(p);
+  ASSERT_EQ(discs.size(), 1500u);
+  int touching = 0;
+  for (std::size_t i = 0; i < discs.size(); ++i) {
+    EXPECT_GE(discs[i].position.y, discs[i].radius - 1e-12);
+    bool touches = std::abs(discs[i].position.y - discs[i].radius) < 1e-9;
+    for (std::size_t j = 0; j < i; ++j) {
+      double dx = discs[j].position.x - discs[i].position.x;
+      dx -= p.width * std::round(dx / p.width);
+      const double dy = discs[j].position.y - discs[i].position.y;
+      const double gap = std::sqrt(dx * dx + dy * dy) - discs[i].radius - discs[j].radius;
+      ASSERT_GT(gap, -1e-9) << i << " overlaps " << j;
+      touches = touches || gap < 1e-9;
+    }
+    touching += touches ? 1 : 0;
+  }
+  EXPECT_EQ(touching, 1500);  // every grain stuck where it first touched
+  std::vector<Vec2> pos;
+  std::vector<double> rad;
+  for (const auto& d : discs) {
+    pos.push_back(d.position);
+    rad.push_back(d.radius);
+  }
+  // Ballistic deposition of sticking discs is loose: MODEL.md measured 0.36-0.39 in the bulk.
+  const VolumeFraction vf = measure_volume_fraction(pos, rad, p.width, 2.0, 5.0);
+  EXPECT_GT(vf.bulk, 0.30);
+  EXPECT_LT(vf.bulk, 0.45);
+}
+
+}  // namespace
+}  // namespace qs::prep
