@@ -13,6 +13,7 @@ option(QS_WERROR "Treat warnings as errors" ON)
 option(QS_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(QS_BUILD_TESTS "Build the tests" ON)
 option(QS_BUILD_BENCH "Build the benchmarks" ON)
+option(QS_FUZZ "Build the libFuzzer targets (needs clang++)" OFF)
 
 # Bit-reproducibility: no contraction of a*b+c into FMA, never fast-math (docs/decisions).
 add_compile_options(-ffp-contract=off -fno-fast-math)
@@ -42,8 +43,8 @@ add_library(qs_experiments
 )
 target_link_libraries(qs_experiments PUBLIC qs_engine)
 
-add_executable(quicksand apps/quicksand/main.cpp)
-target_link_libraries(quicksand PRIVATE qs_engine)
+add_subdirectory(src/io)
+add_subdirectory(apps/quicksand)
 
 if(QS_BUILD_TESTS)
   enable_testing()

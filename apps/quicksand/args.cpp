@@ -1,0 +1,70 @@
+#include "args.h"
+
+#include <algorithm>
+
+#include "io/error.h"
+#include "io/text.h"
+
+namespace quicksand {
+
+Args parse_args(const std::vector<std::string>& args, const std::string& command,
+                const std::vector<std::string>& allowed) {
+  using qs::io::InputError;
+  Args out;
+  const std::string who = "quicksand " + command;
+  auto is_allowed = [&](const std::string& name) {
+    return std::find(allowed.begin(), allowed.end(), name) != allowed.end();
+  };
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    std::string arg = args[i];
+    if (arg == "-h" || arg == "--help") {
+      out.help = true;
+      continue;
+    }
+    if (arg == "-q") arg = "--quiet";
+    if (arg.size() < 2 || arg[0] != '-' || arg == "--") {
+      out.positional.push_back(arg);
+      continue;
+    }
+    std::optional<std::string> inline_value;
+    if (const std::size_t eq = arg.find('='); eq != std::string::npos && arg.starts_with("--")) {
+      inline_value = arg.substr(eq + 1);
+      arg = arg.substr(0, eq);
+    }
+    if (!is_allowed(arg)) {
+      std::vector<std::string> known = allowed;
+      known.push_back("--help");
+      throw InputError(who + ": unknown option '" + arg + "' (" + qs::io::suggest(arg, known) +
+                       ")");
+    }
+    const bool flag = arg == "--force" || arg == "--quiet";
+    if (flag) {
+      if (inline_value) throw InputError(who + ": option '" + arg + "' takes no value");
+      (arg == "--force" ? out.force : out.quiet) = true;
+      continue;
+    }
+    std::string value;
+    if (inline_value) {
+      value = *inline_value;
+    } else {
+      if (i + 1 >= args.size()) throw InputError(who + ": option '" + arg + "' needs a value");
+      value = args[++i];
+    }
+    if (arg == "--set") {
+      out.sets.push_back(value);
+    } else if (arg == "--out") {
+      if (value.empty()) throw InputError(who + ": --out needs a folder name");
+      out.out = value;
+    } else if (arg == "--kill-after-step") {
+      const std::optional<std::int64_t> n = qs::io::parse_int(value);
+      if (!n || *n < 0) {
+        throw InputError(who + ": --kill-after-step expects a step number >= 0, got '" + value +
+                         "'");
+      }
+      out.kill_after_step = static_cast<std::uint64_t>(*n);
+    }
+  }
+  return out;
+}
+
+}  // namespace quicksand

@@ -1,0 +1,26 @@
+// Command-line options shared by the commands.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace quicksand {
+
+struct Args {
+  std::vector<std::string> positional;
+  std::vector<std::string> sets;  // --set KEY=VALUE, in order
+  std::optional<std::string> out;
+  std::optional<std::uint64_t> kill_after_step;
+  bool force = false;
+  bool quiet = false;
+  bool help = false;
+};
+
+// Parses `args` of `command`, accepting only the options in `allowed` (e.g. {"--set", "--out"};
+// --help is always accepted). Throws qs::io::InputError with a one-line message.
+Args parse_args(const std::vector<std::string>& args, const std::string& command,
+                const std::vector<std::string>& allowed);
+
+}  // namespace quicksand

@@ -1,0 +1,92 @@
+// Help and version texts.
+#include <cstdio>
+
+#include "commands.h"
+#include "io/build_info.h"
+
+namespace quicksand {
+
+void print_main_help(std::FILE* to) {
+  std::fputs(
+      "quicksand: 2D contact dynamics of cohesive granular matter\n"
+      "\n"
+      "usage: quicksand <command> [options]\n"
+      "\n"
+      "commands:\n"
+      "  run SCENE.toml     run a scene into an output folder\n"
+      "  resume DIR         continue an interrupted run from its last checkpoint\n"
+      "  check SCENE.toml   read and check a scene without running it\n"
+      "  help [COMMAND]     this text, or a command's options\n"
+      "\n"
+      "options:\n"
+      "  -h, --help         this text (after a command: that command's help)\n"
+      "  --version          version, git revision and build flags\n"
+      "\n"
+      "Try:  quicksand run examples/settling_pile.toml --out out/pile\n"
+      "Scene keys and output formats: docs/scene-format.md\n",
+      to);
+}
+
+bool print_command_help(const std::string& command, std::FILE* to) {
+  if (command == "run") {
+    std::fputs(
+        "usage: quicksand run SCENE.toml [--set KEY=VALUE ...] [--out DIR] [--force] [--quiet]\n"
+        "\n"
+        "Runs the scene and writes into DIR (default: the scene's output.directory, else\n"
+        "out/<scene file name>):\n"
+        "  series.csv           time series: time, step, energy, contacts, sweeps, ... and the\n"
+        "                       position and velocity of every [[bodies]] entry\n"
+        "  series.pvd, frames/  ParaView: discs and contact network per frame\n"
+        "  images/              PNG snapshots coloured by output.image_field\n"
+        "  checkpoint.qsc       the last checkpoint (for quicksand resume)\n"
+        "  manifest.json        resolved scene, seed, version, build flags, final statistics\n"
+        "The scene is checked completely before anything is written.\n"
+        "\n"
+        "options:\n"
+        "  --set KEY=VALUE      override a scene key, e.g. --set stop.time=5\n"
+        "                       --set solver.dt=0.005 --set particles.0.count=200\n"
+        "                       (VALUE is TOML; a bare word is taken as a string)\n"
+        "  --out DIR            output folder\n"
+        "  --force              replace an earlier run in DIR (only a folder with a manifest)\n"
+        "  -q, --quiet          no progress display\n"
+        "  --kill-after-step N  testing: kill the process (SIGKILL) right after step N\n",
+        to);
+    return true;
+  }
+  if (command == "resume") {
+    std::fputs(
+        "usage: quicksand resume DIR [--quiet]\n"
+        "\n"
+        "Continues the run in DIR from DIR/checkpoint.qsc. Outputs written after that\n"
+        "checkpoint are dropped and written again, so the folder ends exactly as an\n"
+        "uninterrupted run would have left it (same state, same series.csv, same frames).\n"
+        "\n"
+        "options:\n"
+        "  -q, --quiet          no progress display\n"
+        "  --kill-after-step N  testing: kill the process (SIGKILL) right after step N\n",
+        to);
+    return true;
+  }
+  if (command == "check") {
+    std::fputs(
+        "usage: quicksand check SCENE.toml [--set KEY=VALUE ...]\n"
+        "\n"
+        "Reads the scene, makes its discs and checks them (overlaps included), prints a\n"
+        "summary and the resolved scene with every default filled in. Writes nothing.\n",
+        to);
+    return true;
+  }
+  return false;
+}
+
+void print_version() {
+  std::printf("quicksand %s (git %s)\nbuild: %s, %s\nflags: %s\n", qs::io::project_version(),
+              qs::io::git_revision(), qs::io::build_type(), qs::io::compiler(),
+              qs::io::build_flags());
+}
+
+void print_error(const std::string& message) {
+  std::fprintf(stderr, "quicksand: error: %s\n", message.c_str());
+}
+
+}  // namespace quicksand

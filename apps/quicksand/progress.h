@@ -1,0 +1,36 @@
+// Run progress on stderr: on a terminal one live line (bar, simulated time, steps/s, ETA); when
+// stderr is a file or pipe, a plain log line every 10 % of the run (and at least every 30 s).
+#pragma once
+
+#include <chrono>
+#include <cstdint>
+#include <cstdio>
+
+namespace quicksand {
+
+enum class ProgressMode { terminal, log, quiet };
+
+// terminal when stderr is a terminal, else log; quiet when asked.
+ProgressMode detect_progress_mode(bool quiet);
+
+class Progress {
+ public:
+  Progress(ProgressMode mode, std::uint64_t first_step, std::uint64_t last_step, double dt);
+  void update(std::uint64_t step, double time, double kinetic_energy_per_grain);
+  // Ends the live line.
+  void finish();
+
+ private:
+  using Clock = std::chrono::steady_clock;
+  double steps_per_second(std::uint64_t step) const;
+  ProgressMode mode_;
+  std::uint64_t first_step_;
+  std::uint64_t last_step_;
+  double dt_;
+  Clock::time_point start_;
+  Clock::time_point last_print_;
+  int next_decile_ = 1;
+  bool drawn_ = false;
+};
+
+}  // namespace quicksand

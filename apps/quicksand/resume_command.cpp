@@ -1,0 +1,44 @@
+// quicksand resume DIR [--quiet]
+#include "args.h"
+#include "commands.h"
+#include "io/error.h"
+#include "runner.h"
+
+namespace quicksand {
+
+int resume_command(const std::vector<std::string>& arguments) {
+  std::optional<RunSetup> setup;
+  RunOptions options;
+  try {
+    const Args args = parse_args(arguments, "resume", {"--quiet", "--kill-after-step"});
+    if (args.help) {
+      print_command_help("resume", stdout);
+      return exit_ok;
+    }
+    if (args.positional.size() != 1) {
+      throw qs::io::InputError(
+          "quicksand resume: expected one run folder (usage: quicksand resume DIR)");
+    }
+    setup.emplace(prepare_resume(args.positional[0]));
+    if (run_finished(*setup)) {
+      std::printf("quicksand: %s is complete (step %llu); nothing to resume\n",
+                  setup->folder.c_str(),
+                  static_cast<unsigned long long>(setup->world.state().step));
+      return exit_ok;
+    }
+    options.progress = detect_progress_mode(args.quiet);
+    options.kill_after_step = args.kill_after_step;
+    options.command_line = {"quicksand", "resume"};
+    options.command_line.insert(options.command_line.end(), arguments.begin(), arguments.end());
+    if (options.progress != ProgressMode::quiet) {
+      std::fprintf(stderr, "quicksand: resuming %s from step %llu\n", setup->folder.c_str(),
+                   static_cast<unsigned long long>(setup->world.state().step));
+    }
+  } catch (const qs::io::InputError& e) {
+    print_error(e.what());
+    return exit_bad_input;
+  }
+  return execute_run(*setup, options);
+}
+
+}  // namespace quicksand

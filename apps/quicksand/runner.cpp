@@ -1,0 +1,377 @@
+#include "runner.h"
+
+#include <unistd.h>
+
+#include <cerrno>
+#include <chrono>
+#include <cmath>
+#include <csignal>
+#include <cstdio>
+#include <cstring>
+#include <ctime>
+#include <stdexcept>
+
+#include "io/build_info.h"
+#include "io/error.h"
+#include "io/files.h"
+#include "io/image.h"
+#include "io/series.h"
+#include "io/text.h"
+#include "io/vtk.h"
+
+namespace quicksand {
+namespace fs = std::filesystem;
+using qs::io::InputError;
+
+namespace {
+
+constexpr const char* checkpoint_name = "checkpoint.qsc";
+constexpr const char* series_name = "series.csv";
+constexpr const char* pvd_name = "series.pvd";
+constexpr const char* manifest_name = "manifest.json";
+
+std::string image_name(std::uint64_t index) {
+  char name[64];
+  std::snprintf(name, sizeof name, "images/image_%06llu.png",
+                static_cast<unsigned long long>(index));
+  return name;
+}
+
+std::size_t dynamic_count(const qs::Model& model) {
+  std::size_t n = 0;
+  for (const qs::Motion m : model.motion)
+    n += m == qs::Motion::dynamic ? 1 : 0;
+  return n;
+}
+
+std::string utc_now() {
+  const std::time_t t = std::time(nullptr);
+  std::tm tm{};
+  gmtime_r(&t, &tm);
+  char buffer[32];
+  std::strftime(buffer, sizeof buffer, "%Y-%m-%dT%H:%M:%SZ", &tm);
+  return buffer;
+}
+
+std::string json_string(std::string_view s) {
+  std::string out(1, '"');
+  out += qs::io::json_escape(s);
+  out += '"';
+  return out;
+}
+
+std::string json_number(double x) {
+  return std::isfinite(x) ? qs::io::format_number(x) : json_string(qs::io::format_number(x));
+}
+
+std::string json_strings(const std::vector<std::string>& list) {
+  std::string out = "[";
+  for (std::size_t i = 0; i < list.size(); ++i)
+    out += (i > 0 ? ", " : "") + json_string(list[i]);
+  return out + "]";
+}
+
+// Everything the run writes, and the totals it keeps, in one place.
+class RunOutputs {
+ public:
+  RunOutputs(RunSetup& setup, const RunOptions& options)
+      : setup_(setup), options_(options), started_(std::chrono::steady_clock::now()) {}
+  ~RunOutputs() {
+    if (series_ != nullptr) std::fclose(series_);
+  }
+  RunOutputs(const RunOutputs&) = delete;
+  RunOutputs& operator=(const RunOutputs&) = delete;
+
+  void start_fresh();
+  void start_resumed();
+  void after_step(bool last);
+  void write_manifest(bool complete, const std::string& stop_reason);
+  double wall_seconds() const {
+    return setup_.progress.wall_seconds +
+           std::chrono::duration<double>(std::chrono::steady_clock::now() - started_).count();
+  }
+
+ private:
+  fs::path at(const std::string& name) const { return setup_.folder / name; }
+  void open_series(const char* mode);
+  void write_series_row();
+  void write_frame();
+  void write_image();
+  void write_checkpoint();
+
+  RunSetup& setup_;
+  const RunOptions& options_;
+  std::chrono::steady_clock::time_point started_;
+  std::FILE* series_ = nullptr;
+  std::uint64_t resumed_from_ = 0;
+  std::string started_utc_ = utc_now();
+};
+
+void RunOutputs::open_series(const char* mode) {
+  series_ = std::fopen(at(series_name).c_str(), mode);
+  if (series_ == nullptr) {
+    throw std::runtime_error("cannot open " + at(series_name).string() + ": " +
+                             std::strerror(errno));
+  }
+}
+
+void RunOutputs::write_series_row() {
+  const std::string row =
+      qs::io::series_row(setup_.world, setup_.world.last_stats(), setup_.scene, setup_.body_index);
+  if (std::fwrite(row.data(), 1, row.size(), series_) != row.size()) {
+    throw std::runtime_error("cannot write " + at(series_name).string());
+  }
+  setup_.progress.series_bytes += row.size();
+}
+
+void RunOutputs::write_frame() {
+  const std::size_t index = setup_.progress.frames.size();
+  qs::io::write_file_atomic(at(qs::io::particles_frame_name(index)),
+                            qs::io::particles_vtp(setup_.world));
+  qs::io::write_file_atomic(at(qs::io::contacts_frame_name(index)),
+                            qs::io::contacts_vtp(setup_.world));
+  const qs::State& state = setup_.world.state();
+  setup_.progress.frames.push_back({state.step, state.time});
+  qs::io::write_file_atomic(at(pvd_name), qs::io::pvd_collection(setup_.progress.frames));
+}
+
+void RunOutputs::write_image() {
+  qs::io::write_png(at(image_name(setup_.progress.images)), setup_.world,
+                    setup_.scene.output.image_field, setup_.scene.output.image_width,
+                    setup_.progress.view);
+  ++setup_.progress.images;
+}
+
+void RunOutputs::write_checkpoint() {
+  // The series rows before this point must be on disk before the checkpoint claims them.
+  if (std::fflush(series_) != 0 || ::fsync(fileno(series_)) != 0) {
+    throw std::runtime_error("cannot flush " + at(series_name).string());
+  }
+  qs::io::Checkpoint c = qs::io::capture_world(setup_.world);
+  c.scene_file = setup_.scene.file.string();
+  c.scene_text = setup_.scene_text;
+  c.overrides = setup_.overrides;
+  c.body_index = setup_.body_index;
+  c.progress = setup_.progress;
+  c.progress.wall_seconds = wall_seconds();
+  qs::io::write_checkpoint(at(checkpoint_name), c);
+}
+
+void RunOutputs::start_fresh() {
+  fs::create_directories(at("frames"));
+  fs::create_directories(at("images"));
+  qs::io::write_file_atomic(at("scene.toml"), setup_.scene_text);
+  qs::io::write_file_atomic(at("scene.resolved.toml"), setup_.scene.resolved_toml);
+  const auto& view = setup_.scene.output.view;
+  setup_.progress.view = view ? *view : qs::io::automatic_view(setup_.world);
+  write_manifest(false, "");
+  open_series("wb");
+  const std::string header = qs::io::series_header(setup_.scene);
+  std::fwrite(header.data(), 1, header.size(), series_);
+  setup_.progress.series_bytes = header.size();
+  // Step 0: the initial state.
+  const qs::io::OutputSpec& o = setup_.scene.output;
+  if (o.series_every > 0) write_series_row();
+  if (o.frame_every > 0) write_frame();
+  if (o.image_every > 0) write_image();
+  write_checkpoint();
+}
+
+void RunOutputs::start_resumed() {
+  resumed_from_ = setup_.world.state().step;
+  const qs::io::RunProgress& p = setup_.progress;
+  std::error_code ec;
+  const auto size = fs::file_size(at(series_name), ec);
+  if (ec || size < p.series_bytes) {
+    throw InputError(at(series_name).string() + ": shorter than the checkpoint records (" +
+                     std::to_string(p.series_bytes) + " bytes): the run folder is damaged");
+  }
+  // Drop what was written after the checkpoint: it is written again, identically.
+  fs::resize_file(at(series_name), p.series_bytes);
+  for (std::size_t i = p.frames.size();; ++i) {
+    const bool a = fs::remove(at(qs::io::particles_frame_name(i)), ec);
+    const bool b = fs::remove(at(qs::io::contacts_frame_name(i)), ec);
+    if (!a && !b) break;
+  }
+  for (std::uint64_t i = p.images; fs::remove(at(image_name(i)), ec); ++i) {
+  }
+  qs::io::write_file_atomic(at(pvd_name), qs::io::pvd_collection(p.frames));
+  write_manifest(false, "");
+  open_series("ab");
+}
+
+void RunOutputs::after_step(bool last) {
+  const qs::io::OutputSpec& o = setup_.scene.output;
+  const std::uint64_t step = setup_.world.state().step;
+  auto due = [&](std::uint64_t every) { return every > 0 && (step % every == 0 || last); };
+  if (due(o.series_every)) write_series_row();
+  if (due(o.frame_every)) write_frame();
+  if (due(o.image_every)) write_image();
+  if (due(o.checkpoint_every) || last) write_checkpoint();
+}
+
+void RunOutputs::write_manifest(bool complete, const std::string& stop_reason) {
+  const qs::World& world = setup_.world;
+  const qs::State& state = world.state();
+  const qs::StepStats& stats = world.last_stats();
+  const qs::io::RunProgress& p = setup_.progress;
+  const qs::io::OutputSpec& o = setup_.scene.output;
+  const double wall = wall_seconds();
+  const double steps = static_cast<double>(state.step);
+  std::string j = "{\n";
+  j += "  \"quicksand\": {\"version\": " + json_string(qs::io::project_version()) +
+       ", \"git_revision\": " + json_string(qs::io::git_revision()) +
+       ", \"build_type\": " + json_string(qs::io::build_type()) +
+       ", \"compiler\": " + json_string(qs::io::compiler()) +
+       ", \"build_flags\": " + json_string(qs::io::build_flags()) + "},\n";
+  j += "  \"status\": " + json_string(complete ? "complete" : "running") + ",\n";
+  j += "  \"command\": " + json_strings(options_.command_line) + ",\n";
+  j += "  \"scene_file\": " + json_string(setup_.scene.file.string()) + ",\n";
+  j += "  \"overrides\": " + json_strings(setup_.overrides) + ",\n";
+  j += "  \"seed\": " + std::to_string(world.model().def.solver.seed) + ",\n";
+  j += "  \"discs\": " + std::to_string(world.model().disc_count()) + ",\n";
+  j += "  \"walls\": " + std::to_string(world.model().walls.size()) + ",\n";
+  j += "  \"session_started_utc\": " + json_string(started_utc_) + ",\n";
+  j += "  \"resumed_from_step\": " +
+       (setup_.resumed ? std::to_string(resumed_from_) : std::string("null")) + ",\n";
+  j += "  \"wall_seconds\": " + json_number(wall) + ",\n";
+  j += "  \"schedule_steps\": {\"stop\": " + std::to_string(setup_.scene.stop.steps) +
+       ", \"series\": " + std::to_string(o.series_every) +
+       ", \"frames\": " + std::to_string(o.frame_every) +
+       ", \"images\": " + std::to_string(o.image_every) +
+       ", \"checkpoints\": " + std::to_string(o.checkpoint_every) + "},\n";
+  j += "  \"outputs\": {\"series\": \"series.csv\", \"pvd\": \"series.pvd\", \"frames\": " +
+       std::to_string(p.frames.size()) + ", \"images\": " + std::to_string(p.images) +
+       ", \"checkpoint\": \"checkpoint.qsc\", \"scene\": \"scene.toml\", "
+       "\"resolved_scene\": \"scene.resolved.toml\"},\n";
+  if (complete) {
+    const double ke = qs::kinetic_energy(world.model(), state);
+    const std::size_t dynamic = std::max<std::size_t>(1, dynamic_count(world.model()));
+    char hash[32];
+    std::snprintf(hash, sizeof hash, "%016llx",
+                  static_cast<unsigned long long>(qs::hash_state(state)));
+    j += "  \"final\": {\"stop_reason\": " + json_string(stop_reason) +
+         ", \"time\": " + json_number(state.time) + ", \"step\": " + std::to_string(state.step) +
+         ", \"kinetic_energy\": " + json_number(ke) +
+         ", \"kinetic_energy_per_grain\": " + json_number(ke / static_cast<double>(dynamic)) +
+         ", \"contacts\": " + std::to_string(stats.closed) +
+         ", \"bonds\": " + std::to_string(qs::io::count_bonds(state)) +
+         ", \"max_overlap_last_step\": " + json_number(stats.max_overlap) +
+         ", \"max_overlap_run\": " + json_number(p.max_overlap) +
+         ", \"sweeps_total\": " + std::to_string(p.sweeps_total) + ", \"sweeps_mean\": " +
+         json_number(steps > 0 ? static_cast<double>(p.sweeps_total) / steps : 0.0) +
+         ", \"sweeps_max\": " + std::to_string(p.sweeps_max) +
+         ", \"steps_at_sweep_cap\": " + std::to_string(p.capped_steps) +
+         ", \"bonds_formed\": " + std::to_string(p.bonds_formed) +
+         ", \"bonds_broken\": " + std::to_string(p.bonds_broken) +
+         ", \"state_hash\": " + json_string(hash) + "},\n";
+  }
+  j += "  \"scene\": " + setup_.scene.resolved_json + "\n}\n";
+  qs::io::write_file_atomic(at(manifest_name), j);
+}
+
+std::string stop_reason(const RunSetup& setup) {
+  const qs::io::StopSpec& stop = setup.scene.stop;
+  if (stop.settled && setup.progress.settled_steps >= stop.settled_steps) return "settled";
+  return "steps";
+}
+
+}  // namespace
+
+RunSetup prepare_run(const fs::path& scene_file, const std::vector<std::string>& overrides,
+                     const std::optional<fs::path>& out) {
+  std::string text = qs::io::read_text_file(scene_file);
+  std::vector<qs::io::Override> list;
+  for (const std::string& o : overrides)
+    list.push_back({o});
+  qs::io::Scene scene = qs::io::parse_scene(text, scene_file, list);
+  const qs::io::DiscList discs = qs::io::make_discs(scene);
+  qs::World world = qs::io::build_world(scene, discs);
+  fs::path folder = out ? *out : fs::path(scene.output.directory);
+  return RunSetup{std::move(scene),
+                  std::move(world),
+                  discs.body_index,
+                  std::move(folder),
+                  std::move(text),
+                  overrides,
+                  {},
+                  false};
+}
+
+RunSetup prepare_resume(const fs::path& folder) {
+  const fs::path file = folder / checkpoint_name;
+  std::error_code ec;
+  if (!fs::exists(file, ec)) {
+    throw InputError(folder.string() + ": no " + checkpoint_name +
+                     " here (expected the folder of a quicksand run)");
+  }
+  qs::io::Checkpoint c = qs::io::read_checkpoint(file);
+  std::vector<qs::io::Override> list;
+  for (const std::string& o : c.overrides)
+    list.push_back({o});
+  qs::io::Scene scene = qs::io::parse_scene(c.scene_text, c.scene_file, list);
+  if (c.body_index.size() != scene.bodies.size()) {
+    throw InputError(file.string() + ": the checkpoint's bodies do not match its scene");
+  }
+  // The scene gives the settings (fields the checkpoint format predates included); they must
+  // agree with what the checkpoint recorded.
+  if (!qs::io::same_settings(scene.world, c.def)) {
+    throw InputError(file.string() + ": the checkpoint's settings differ from its scene's");
+  }
+  c.def = scene.world;
+  qs::World world = qs::io::restore_world(c);
+  return RunSetup{std::move(scene), std::move(world), c.body_index, folder,
+                  c.scene_text,     c.overrides,      c.progress,   true};
+}
+
+bool run_finished(const RunSetup& setup) {
+  const qs::io::StopSpec& stop = setup.scene.stop;
+  if (setup.world.state().step >= stop.steps) return true;
+  return stop.settled && setup.progress.settled_steps >= stop.settled_steps;
+}
+
+int execute_run(RunSetup& setup, const RunOptions& options) {
+  RunOutputs outputs(setup, options);
+  if (setup.resumed) {
+    outputs.start_resumed();
+  } else {
+    outputs.start_fresh();
+  }
+  qs::World& world = setup.world;
+  qs::io::RunProgress& p = setup.progress;
+  const qs::io::StopSpec& stop = setup.scene.stop;
+  const double grains = static_cast<double>(std::max<std::size_t>(1, dynamic_count(world.model())));
+  Progress progress(options.progress, world.state().step, stop.steps, world.model().def.solver.dt);
+  while (!run_finished(setup)) {
+    world.step();
+    const qs::StepStats& stats = world.last_stats();
+    p.sweeps_total += static_cast<std::uint64_t>(stats.sweeps);
+    p.sweeps_max = std::max<std::int64_t>(p.sweeps_max, stats.sweeps);
+    p.capped_steps += stats.hit_cap ? 1 : 0;
+    p.max_overlap = std::max(p.max_overlap, stats.max_overlap);
+    p.bonds_formed += static_cast<std::uint64_t>(stats.bonds_formed);
+    p.bonds_broken += static_cast<std::uint64_t>(stats.bonds_broken);
+    const double per_grain = stats.kinetic_energy / grains;
+    if (stop.settled) p.settled_steps = per_grain < stop.settled_energy ? p.settled_steps + 1 : 0;
+    outputs.after_step(run_finished(setup));
+    progress.update(world.state().step, world.state().time, per_grain);
+    if (options.kill_after_step && world.state().step >= *options.kill_after_step) {
+      progress.finish();
+      std::fflush(nullptr);
+      std::raise(SIGKILL);
+    }
+  }
+  progress.finish();
+  const std::string reason = stop_reason(setup);
+  outputs.write_manifest(true, reason);
+  if (options.progress != ProgressMode::quiet) {
+    const qs::State& state = world.state();
+    std::printf("quicksand: %s after %llu steps (t = %.6g, %s); %zu frames, %llu images; %.1f s\n",
+                setup.folder.c_str(), static_cast<unsigned long long>(state.step), state.time,
+                reason == "settled" ? "settled" : "end of run", p.frames.size(),
+                static_cast<unsigned long long>(p.images), outputs.wall_seconds());
+  }
+  return 0;
+}
+
+}  // namespace quicksand

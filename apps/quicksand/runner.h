@@ -1,0 +1,53 @@
+// One run of a scene into its folder: the stepping loop with the output schedule, checkpoints
+// and progress, shared by `quicksand run` (fresh) and `quicksand resume` (from a checkpoint).
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "io/checkpoint.h"
+#include "io/particles.h"
+#include "io/scene.h"
+#include "progress.h"
+#include "qs/world.h"
+
+namespace quicksand {
+
+struct RunOptions {
+  ProgressMode progress = ProgressMode::log;
+  // Testing: after this step's outputs and checkpoint, the process kills itself with SIGKILL,
+  // as an outside kill would (no final output, no manifest update).
+  std::optional<std::uint64_t> kill_after_step;
+  std::vector<std::string> command_line;  // for the manifest
+};
+
+// Everything a run needs, built and validated before anything is written.
+struct RunSetup {
+  qs::io::Scene scene;
+  qs::World world;
+  std::vector<int> body_index;
+  std::filesystem::path folder;
+  std::string scene_text;
+  std::vector<std::string> overrides;
+  qs::io::RunProgress progress;  // empty for a fresh run
+  bool resumed = false;
+};
+
+// Fresh run: reads and checks the scene, makes the discs, builds the world. Throws InputError.
+RunSetup prepare_run(const std::filesystem::path& scene_file,
+                     const std::vector<std::string>& overrides,
+                     const std::optional<std::filesystem::path>& out);
+// Resumed run from folder/checkpoint.qsc. Throws InputError.
+RunSetup prepare_resume(const std::filesystem::path& folder);
+
+// True when the run's stop condition holds at the current state.
+bool run_finished(const RunSetup& setup);
+
+// Creates the folder and its first outputs (fresh) or trims outputs back to the checkpoint
+// (resumed), then steps to the end. Returns the exit status.
+int execute_run(RunSetup& setup, const RunOptions& options);
+
+}  // namespace quicksand

@@ -1,0 +1,20 @@
+// PNG snapshots drawn with cairo: discs coloured by a chosen field, walls in grey, bonds or
+// force chains as lines, and a caption with the time and the field's scale.
+#pragma once
+
+#include <array>
+#include <filesystem>
+
+#include "io/scene.h"
+#include "qs/world.h"
+
+namespace qs::io {
+
+// x_min, y_min, x_max, y_max around the discs and segment walls, with a margin.
+std::array<double, 4> automatic_view(const World& world);
+
+// Writes the PNG atomically. Throws std::runtime_error when cairo fails.
+void write_png(const std::filesystem::path& path, const World& world, ImageField field,
+               int width_pixels, const std::array<double, 4>& view);
+
+}  // namespace qs::io

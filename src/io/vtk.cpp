@@ -1,0 +1,202 @@
+#include "io/vtk.h"
+
+#include <cstdio>
+
+#include "io/text.h"
+
+namespace qs::io {
+namespace {
+
+// Appends values separated by spaces, a line break every 6 (keeps lines short for diff tools).
+template <class T, class F>
+void append_values(std::string& out, std::size_t count, F&& value_of) {
+  for (std::size_t i = 0; i < count; ++i) {
+    out += (i % 6 == 0) ? (i == 0 ? "" : "\n") : " ";
+    append_number(out, static_cast<T>(value_of(i)));
+  }
+  out += '\n';
+}
+
+void open_array(std::string& out, const char* type, const char* name, int components) {
+  out += "        <DataArray type=\"";
+  out += type;
+  out += "\" Name=\"";
+  out += name;
+  out += "\"";
+  if (components > 1) out += " NumberOfComponents=\"" + std::to_string(components) + "\"";
+  out += " format=\"ascii\">\n";
+}
+
+void close_array(std::string& out) {
+  out += "        </DataArray>\n";
+}
+
+void append_header(std::string& out, std::size_t points, std::size_t verts, std::size_t lines) {
+  out += "<?xml version=\"1.0\"?>\n";
+  out += "<VTKFile type=\"PolyData\" version=\"1.0\" byte_order=\"LittleEndian\">\n";
+  out += "  <PolyData>\n";
+  out += "    <Piece NumberOfPoints=\"" + std::to_string(points) + "\" NumberOfVerts=\"" +
+         std::to_string(verts) + "\" NumberOfLines=\"" + std::to_string(lines) +
+         "\" NumberOfStrips=\"0\" NumberOfPolys=\"0\">\n";
+}
+
+void append_footer(std::string& out) {
+  out += "    </Piece>\n  </PolyData>\n</VTKFile>\n";
+}
+
+void append_points(std::string& out, const std::vector<Vec2>& points) {
+  out += "      <Points>\n";
+  open_array(out, "Float64", "Points", 3);
+  append_values<double>(out, 3 * points.size(), [&](std::size_t k) {
+    const Vec2& p = points[k / 3];
+    return k % 3 == 0 ? p.x : k % 3 == 1 ? p.y : 0.0;
+  });
+  close_array(out);
+  out += "      </Points>\n";
+}
+
+// Cells of `per_cell` consecutive points each (verts: 1, lines: 2).
+void append_cells(std::string& out, const char* tag, std::size_t cells, std::size_t per_cell) {
+  out += std::string("      <") + tag + ">\n";
+  open_array(out, "Int64", "connectivity", 1);
+  append_values<std::int64_t>(out, cells * per_cell, [](std::size_t k) { return k; });
+  close_array(out);
+  open_array(out, "Int64", "offsets", 1);
+  append_values<std::int64_t>(out, cells, [&](std::size_t k) { return (k + 1) * per_cell; });
+  close_array(out);
+  out += std::string("      </") + tag + ">\n";
+}
+
+bool is_closed(const ContactRow& row) {
+  return row.rn > row.lower;
+}
+
+}  // namespace
+
+std::string particles_vtp(const World& world) {
+  const Model& model = world.model();
+  const State& state = world.state();
+  const std::size_t n = model.disc_count();
+  std::vector<int> coordination(n, 0);
+  std::vector<int> bonds(n, 0);
+  const auto rows = world.rows();
+  for (std::size_t k = 0; k < rows.size() && k < state.contacts.size(); ++k) {
+    const ContactMemory& mem = state.contacts[k];
+    const int closed = is_closed(rows[k]) ? 1 : 0;
+    coordination[mem.a] += closed;
+    bonds[mem.a] += mem.bonded;
+    if (!mem.with_wall()) {
+      coordination[mem.b] += closed;
+      bonds[mem.b] += mem.bonded;
+    }
+  }
+  std::string out;
+  out.reserve(n * 160 + 1024);
+  append_header(out, n, n, 0);
+  out += "      <PointData Scalars=\"radius\" Vectors=\"velocity\">\n";
+  open_array(out, "Float64", "radius", 1);
+  append_values<double>(out, n, [&](std::size_t i) { return model.radius[i]; });
+  close_array(out);
+  open_array(out, "Float64", "velocity", 3);
+  append_values<double>(out, 3 * n, [&](std::size_t k) {
+    const Vec2& v = state.velocity[k / 3];
+    return k % 3 == 0 ? v.x : k % 3 == 1 ? v.y : 0.0;
+  });
+  close_array(out);
+  open_array(out, "Float64", "angular_velocity", 1);
+  append_values<double>(out, n, [&](std::size_t i) { return state.angular_velocity[i]; });
+  close_array(out);
+  open_array(out, "Int32", "coordination", 1);
+  append_values<std::int64_t>(out, n, [&](std::size_t i) { return coordination[i]; });
+  close_array(out);
+  open_array(out, "Int32", "bonds", 1);
+  append_values<std::int64_t>(out, n, [&](std::size_t i) { return bonds[i]; });
+  close_array(out);
+  open_array(out, "Int32", "id", 1);
+  append_values<std::int64_t>(out, n, [](std::size_t i) { return i; });
+  close_array(out);
+  open_array(out, "UInt8", "dynamic", 1);
+  append_values<std::int64_t>(out, n,
+                              [&](std::size_t i) { return model.motion[i] == Motion::dynamic; });
+  close_array(out);
+  out += "      </PointData>\n";
+  append_points(out, state.position);
+  append_cells(out, "Verts", n, 1);
+  append_footer(out);
+  return out;
+}
+
+std::string contacts_vtp(const World& world) {
+  const Model& model = world.model();
+  const State& state = world.state();
+  const auto rows = world.rows();
+  std::vector<std::size_t> shown;
+  for (std::size_t k = 0; k < rows.size() && k < state.contacts.size(); ++k) {
+    if (rows[k].rn != 0.0 || rows[k].rt != 0.0 || state.contacts[k].bonded) shown.push_back(k);
+  }
+  std::vector<Vec2> points;
+  points.reserve(2 * shown.size());
+  for (const std::size_t k : shown) {
+    const ContactRow& row = rows[k];
+    const Vec2 a = state.position[row.a];
+    // Along the normal, so periodic images and walls need no special case.
+    const double reach = model.radius[row.a] + row.gap + row.rb;
+    points.push_back(a);
+    points.push_back(a + reach * row.n);
+  }
+  std::string out;
+  out.reserve(shown.size() * 200 + 1024);
+  append_header(out, points.size(), 0, shown.size());
+  out += "      <CellData Scalars=\"normal_force\">\n";
+  open_array(out, "Float64", "normal_force", 1);
+  append_values<double>(out, shown.size(), [&](std::size_t i) { return rows[shown[i]].rn; });
+  close_array(out);
+  open_array(out, "Float64", "tangential_force", 1);
+  append_values<double>(out, shown.size(), [&](std::size_t i) { return rows[shown[i]].rt; });
+  close_array(out);
+  open_array(out, "Float64", "rolling_torque", 1);
+  append_values<double>(out, shown.size(), [&](std::size_t i) { return rows[shown[i]].m; });
+  close_array(out);
+  open_array(out, "UInt8", "bonded", 1);
+  append_values<std::int64_t>(out, shown.size(),
+                              [&](std::size_t i) { return state.contacts[shown[i]].bonded; });
+  close_array(out);
+  open_array(out, "Float64", "gap", 1);
+  append_values<double>(out, shown.size(), [&](std::size_t i) { return rows[shown[i]].gap; });
+  close_array(out);
+  out += "      </CellData>\n";
+  append_points(out, points);
+  append_cells(out, "Lines", shown.size(), 2);
+  append_footer(out);
+  return out;
+}
+
+std::string particles_frame_name(std::size_t index) {
+  char name[64];
+  std::snprintf(name, sizeof name, "frames/particles_%06zu.vtp", index);
+  return name;
+}
+
+std::string contacts_frame_name(std::size_t index) {
+  char name[64];
+  std::snprintf(name, sizeof name, "frames/contacts_%06zu.vtp", index);
+  return name;
+}
+
+std::string pvd_collection(const std::vector<FrameRecord>& frames) {
+  std::string out = "<?xml version=\"1.0\"?>\n";
+  out += "<VTKFile type=\"Collection\" version=\"1.0\" byte_order=\"LittleEndian\">\n";
+  out += "  <Collection>\n";
+  for (std::size_t i = 0; i < frames.size(); ++i) {
+    std::string time;
+    append_number(time, frames[i].time);
+    out += "    <DataSet timestep=\"" + time + "\" part=\"0\" file=\"" + particles_frame_name(i) +
+           "\"/>\n";
+    out += "    <DataSet timestep=\"" + time + "\" part=\"1\" file=\"" + contacts_frame_name(i) +
+           "\"/>\n";
+  }
+  out += "  </Collection>\n</VTKFile>\n";
+  return out;
+}
+
+}  // namespace qs::io

@@ -1,0 +1,36 @@
+// ParaView output written by hand (docs/decisions/0003-hand-written-vtk.md): one VTK XML PolyData
+// file (.vtp) per frame for the discs, one for the contact network, and a .pvd collection that
+// lists them with their times as parts 0 and 1 of each time step.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "qs/world.h"
+
+namespace qs::io {
+
+// Discs as vertices at their centres, with point data radius, velocity, angular_velocity,
+// coordination (closed contacts), bonds (bonded contacts), id and dynamic (1 dynamic, 0
+// prescribed).
+std::string particles_vtp(const World& world);
+
+// Contacts of the last step that carry a force or a bond, as lines from the centre of disc a
+// along the normal to the centre of b (or the contact point on a wall), with cell data
+// normal_force, tangential_force, rolling_torque, bonded, gap.
+std::string contacts_vtp(const World& world);
+
+struct FrameRecord {
+  std::uint64_t step = 0;
+  double time = 0.0;
+};
+
+// File names of frame `index` relative to the run folder.
+std::string particles_frame_name(std::size_t index);
+std::string contacts_frame_name(std::size_t index);
+
+// The series.pvd collection of every frame so far.
+std::string pvd_collection(const std::vector<FrameRecord>& frames);
+
+}  // namespace qs::io
