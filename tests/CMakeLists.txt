@@ -13,3 +13,6 @@ add_executable(qs_experiments_tests
 )
 target_link_libraries(qs_experiments_tests PRIVATE qs_experiments GTest::gtest_main)
 gtest_discover_tests(qs_experiments_tests DISCOVERY_TIMEOUT 60)
+
+add_subdirectory(io)
+add_subdirectory(apps)

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include "io/error.h"
 #include "io/text.h"
@@ -232,8 +233,10 @@ World build_world(const Scene& scene, const DiscList& discs) {
     const std::string other =
         wall ? "walls[" + std::to_string(worst_pair->b & ~ContactMemory::wall_flag) + "]"
              : discs.origin[worst_pair->b];
+    char amount[32];
+    std::snprintf(amount, sizeof amount, "%.6g", worst);
     throw InputError(discs.origin[worst_pair->a] + ": initial overlap with " + other + " of " +
-                     format_number(worst) + " (expected at most world.max_initial_overlap = " +
+                     amount + " (expected at most world.max_initial_overlap = " +
                      format_number(scene.max_initial_overlap) + ")");
   }
   return world;

@@ -1,0 +1,9 @@
+add_executable(qs_io_tests
+  checkpoint_test.cpp
+  particles_test.cpp
+  scene_test.cpp
+  writers_test.cpp
+)
+target_compile_definitions(qs_io_tests PRIVATE QS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_link_libraries(qs_io_tests PRIVATE qs_io GTest::gtest_main)
+gtest_discover_tests(qs_io_tests DISCOVERY_TIMEOUT 60)
