@@ -69,8 +69,11 @@ struct SolverSettings {
   double tolerance = 1e-4;  // global relative criterion eq. (14), > 0
   int min_sweeps = 20;      // >= 1
   int max_sweeps = 10000;   // >= min_sweeps
-  std::uint64_t seed = 1;   // seeds the sweep-order generator
-  double skin = 0.0;        // extra candidate distance (length) beyond eq. (15), >= 0
+  // Optional local criterion, eq. (14b): the largest relative-velocity correction any row made in
+  // the last sweep (length / time). 0 disables it.
+  double velocity_tolerance = 0.0;
+  std::uint64_t seed = 1;  // seeds the sweep-order generator
+  double skin = 0.0;       // extra candidate distance (length) beyond eq. (15), >= 0
 };
 
 struct WorldDef {
@@ -134,14 +137,15 @@ struct State {
 
 // What one step did. Kept as data; the engine prints nothing.
 struct StepStats {
-  int sweeps = 0;         // NSGS sweeps used
-  double residual = 0.0;  // final value of eq. (14)'s ratio
-  bool hit_cap = false;   // max_sweeps reached before the tolerance
-  int candidates = 0;     // contact rows solved
-  int closed = 0;         // closed contacts (R_n above its lower bound)
-  int sliding = 0;        // closed, |R_t| at the Coulomb threshold
-  int rolling = 0;        // closed, |M| at the rolling threshold
-  int cohesive = 0;       // rows with cohesion active (b = 1)
+  int sweeps = 0;                        // NSGS sweeps used
+  double residual = 0.0;                 // final value of eq. (14)'s ratio
+  double max_velocity_correction = 0.0;  // eq. (14b) in the last sweep (length / time)
+  bool hit_cap = false;                  // max_sweeps reached before the tolerance
+  int candidates = 0;                    // contact rows solved
+  int closed = 0;                        // closed contacts (R_n above its lower bound)
+  int sliding = 0;                       // closed, |R_t| at the Coulomb threshold
+  int rolling = 0;                       // closed, |M| at the rolling threshold
+  int cohesive = 0;                      // rows with cohesion active (b = 1)
   int bonds_formed = 0;
   int bonds_broken = 0;
   double max_overlap = 0.0;     // max(-gap) over rows at the start of the step (length)

@@ -24,7 +24,7 @@ inline void apply_change(const ContactRow& row, double dn, double dt_force, doub
 // One visit of one row. Returns |change| and |force| in the norm of eq. (14).
 template <bool kRolling>
 inline void solve_row(ContactRow& row, double friction, std::span<BodyVelocity> velocity,
-                      double& change, double& magnitude) {
+                      double& change, double& magnitude, double& correction) {
   const BodyVelocity va = velocity[row.a];
   const BodyVelocity vb = velocity[row.b];
   const Vec2 dv = vb.v - va.v;
@@ -58,6 +58,7 @@ inline void solve_row(ContactRow& row, double friction, std::span<BodyVelocity> 
   row.rt = rt;
   change = std::abs(dn) + std::abs(dtf);
   magnitude = std::abs(rn) + std::abs(rt);
+  correction = std::abs(dn) / row.kn + std::abs(dtf) / row.kt;
   if constexpr (kRolling) {
     // Torques enter the norm as forces at the lever arm r_a + r_b.
     row.m = m;
@@ -80,15 +81,21 @@ SolveResult sweep_until_converged(std::span<ContactRow> rows, std::span<BodyVelo
     shuffle(order, rng);
     double change_sum = 0.0;
     double force_sum = 0.0;
+    double max_correction = 0.0;
     for (const std::uint32_t k : order) {
-      double change, magnitude;
-      solve_row<kRolling>(rows[k], friction, velocity, change, magnitude);
+      double change, magnitude, correction;
+      solve_row<kRolling>(rows[k], friction, velocity, change, magnitude, correction);
       change_sum += change;
       force_sum += magnitude;
+      max_correction = std::max(max_correction, correction);
     }
     result.sweeps = sweep;
     result.residual = force_sum > 0.0 ? change_sum / force_sum : (change_sum > 0.0 ? 1.0 : 0.0);
-    if (sweep >= settings.min_sweeps && result.residual <= settings.tolerance) return result;
+    result.max_velocity_correction = max_correction;
+    if (sweep >= settings.min_sweeps && result.residual <= settings.tolerance &&
+        (settings.velocity_tolerance <= 0.0 || max_correction <= settings.velocity_tolerance)) {
+      return result;
+    }
   }
   result.hit_cap = true;
   return result;

@@ -14,6 +14,7 @@ namespace qs::detail {
 struct SolveResult {
   int sweeps = 0;
   double residual = 0.0;
+  double max_velocity_correction = 0.0;
   bool hit_cap = false;
 };
 

@@ -222,6 +222,7 @@ void World::step() {
                          material.rolling_friction > 0.0, state_.rng, order_);
   stats_.sweeps = solve.sweeps;
   stats_.residual = solve.residual;
+  stats_.max_velocity_correction = solve.max_velocity_correction;
   stats_.hit_cap = solve.hit_cap;
   stats_.seconds_solve = seconds_since(start);
 
