@@ -21,6 +21,10 @@ add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-con
 if(QS_WERROR)
   add_compile_options(-Werror)
 endif()
+if(QS_FUZZ)
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 if(QS_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
@@ -38,6 +42,7 @@ target_include_directories(qs_engine PUBLIC include)
 add_library(qs_experiments
   src/experiments/deposition.cpp
   src/experiments/loose_ends.cpp
+  src/experiments/prepare.cpp
   src/experiments/relax.cpp
   src/experiments/volume_fraction.cpp
 )
@@ -54,4 +59,8 @@ endif()
 
 if(QS_BUILD_BENCH)
   add_subdirectory(bench)
+endif()
+
+if(QS_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()

@@ -25,7 +25,8 @@ std::vector<int> remove_loose_ends(const ContactGraph& graph, std::uint64_t seed
   }
   std::vector<std::uint8_t> removed(n, 0);
   std::vector<int> order(n);
-  for (int i = 0; i < n; ++i) order[i] = i;
+  for (int i = 0; i < n; ++i)
+    order[i] = i;
   std::vector<int> out;
   Rng rng(seed);
   for (bool changed = true; changed;) {

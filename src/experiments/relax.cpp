@@ -56,8 +56,7 @@ RelaxResult relax(World& world, const RelaxParams& params) {
     if (r.steps % window_steps != 0) continue;
     const std::span<const Vec2> now = world.state().position;
     r.max_displacement = max_distance(start, now, width);
-    if (params.avalanche_displacement > 0.0 &&
-        r.max_displacement > params.avalanche_displacement) {
+    if (params.avalanche_displacement > 0.0 && r.max_displacement > params.avalanche_displacement) {
       r.avalanche = true;
       break;
     }

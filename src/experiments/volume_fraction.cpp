@@ -22,8 +22,8 @@ double disc_area_in_band(double y, double r, double lo, double hi) {
 }
 
 VolumeFraction measure_volume_fraction(std::span<const Vec2> position,
-                                       std::span<const double> radius, double width,
-                                       double bin, double margin) {
+                                       std::span<const double> radius, double width, double bin,
+                                       double margin) {
   VolumeFraction vf;
   if (position.empty() || width <= 0.0) return vf;
   const int bins = std::max(1, static_cast<int>(std::floor(width / bin)));
@@ -37,7 +37,8 @@ VolumeFraction measure_volume_fraction(std::span<const Vec2> position,
     area += std::numbers::pi * radius[i] * radius[i];
   }
   double h = 0.0;
-  for (double t : top) h += t;
+  for (double t : top)
+    h += t;
   vf.surface_height = h / bins;
   vf.whole = vf.surface_height > 0.0 ? area / (width * vf.surface_height) : 0.0;
   vf.band_low = margin;

@@ -17,10 +17,10 @@ namespace qs::prep {
 // contact with the deposit or the floor (MODEL.md section 3 (a)). Periodic in x over [0, width).
 struct DepositionParams {
   int grains = 1500;
-  double width = 60.0;        // length; periodic
-  double radius_min = 0.4;    // radii uniform in [radius_min, radius_max]
+  double width = 60.0;      // length; periodic
+  double radius_min = 0.4;  // radii uniform in [radius_min, radius_max]
   double radius_max = 0.6;
-  double density = 1.0;       // mass / area
+  double density = 1.0;  // mass / area
   std::uint64_t seed = 1;
 };
 
@@ -29,8 +29,8 @@ std::vector<DiscDef> deposit_ballistic(const DepositionParams& params);
 
 // Area fractions (docs/preparation.md eq. P1-P3).
 struct VolumeFraction {
-  double whole = 0.0;        // total disc area / (width * surface height)
-  double bulk = 0.0;         // area fraction of the band [band_low, band_high]
+  double whole = 0.0;  // total disc area / (width * surface height)
+  double bulk = 0.0;   // area fraction of the band [band_low, band_high]
   double surface_height = 0.0;
   double band_low = 0.0;
   double band_high = 0.0;
@@ -38,8 +38,8 @@ struct VolumeFraction {
 // Surface height: the mean over x-bins of width `bin` of the highest disc top in the bin. The
 // bulk band leaves out `margin` at the floor and below the surface.
 VolumeFraction measure_volume_fraction(std::span<const Vec2> position,
-                                       std::span<const double> radius, double width,
-                                       double bin, double margin);
+                                       std::span<const double> radius, double width, double bin,
+                                       double margin);
 // Area of the part of a disc (centre height y, radius r) between heights lo and hi.
 double disc_area_in_band(double y, double r, double lo, double hi);
 
@@ -73,13 +73,13 @@ struct RelaxParams {
   double energy_tolerance = 1e-8;        // kinetic energy / (N m g r)
   // Abort (unstable) as soon as a bond breaks or a disc moved this far from where the relaxation
   // started; 0 disables (settling rather than a stability test).
-  double avalanche_displacement = 0.0;   // length
+  double avalanche_displacement = 0.0;  // length
 };
 
 struct RelaxResult {
   bool settled = false;
-  bool avalanche = false;      // aborted by a break or a displacement
-  double time = 0.0;           // time relaxed
+  bool avalanche = false;  // aborted by a break or a displacement
+  double time = 0.0;       // time relaxed
   long steps = 0;
   long bonds_broken = 0;
   double max_displacement = 0.0;  // from the start of the relaxation

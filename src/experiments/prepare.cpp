@@ -1,0 +1,175 @@
+#include "qs/experiments/prepare.h"
+
+#include <chrono>
+#include <cmath>
+#include <numbers>
+
+namespace qs::prep {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double seconds_since(Clock::time_point t) {
+  return std::chrono::duration<double>(Clock::now() - t).count();
+}
+
+double mean_grain_weight(const World& world) {
+  const Model& m = world.model();
+  double w = 0.0;
+  for (std::size_t i = 0; i < m.disc_count(); ++i) {
+    w += m.mass[i] * m.gravity_scale[i] * length(m.def.gravity);
+  }
+  return m.disc_count() > 0 ? w / static_cast<double>(m.disc_count()) : 0.0;
+}
+
+double mean_diameter(const World& world) {
+  double d = 0.0;
+  for (double r : world.model().radius)
+    d += 2.0 * r;
+  return world.model().disc_count() > 0 ? d / static_cast<double>(world.model().disc_count()) : 1.0;
+}
+
+}  // namespace
+
+VolumeFraction measure_volume_fraction(const World& world) {
+  const double d = mean_diameter(world);
+  const WorldDef& def = world.model().def;
+  return measure_volume_fraction(world.state().position, world.model().radius,
+                                 def.x_max - def.x_min, 2.0 * d, 5.0 * d);
+}
+
+World make_deposit_world(const PrepareParams& p, const std::vector<DiscDef>& discs) {
+  WorldDef def;
+  def.gravity = {0.0, -p.gravity};
+  def.fluid_density = p.fluid_density;
+  def.periodic_x = true;
+  def.x_min = 0.0;
+  def.x_max = p.deposition.width;
+  def.material.friction = p.friction;
+  def.material.rolling_friction = p.rolling_friction;
+  def.material.cohesion_range = p.cohesion_range;
+  def.cohesion = CohesionMode::all_in_range;
+  def.solver.dt = p.dt;
+  def.solver.tolerance = p.tolerance;
+  def.solver.velocity_tolerance = p.velocity_tolerance;
+  def.solver.min_sweeps = 1;
+  def.solver.max_sweeps = p.max_sweeps;
+  def.solver.seed = derive_seed(p.deposition.seed, 0x736f6c766572ULL);  // "solver"
+  World world(def);
+  world.add_wall({WallShape::half_plane, {0.0, 0.0}, {0.0, 1.0}, {}});
+  for (const DiscDef& d : discs)
+    world.add_disc(d);
+  world.set_cohesion_force(p.settle_bond_number * mean_grain_weight(world));
+  return world;
+}
+
+TrialRecord test_stability(const World& sample, double fc, double time,
+                           double avalanche_displacement) {
+  World trial = sample;
+  trial.set_cohesion_force(fc);
+  RelaxParams rp;
+  rp.max_time = time;
+  rp.window = std::min(1.0, time);
+  rp.displacement_tolerance = 0.0;  // never "settled": run the whole test time
+  rp.energy_tolerance = 0.0;
+  rp.avalanche_displacement = avalanche_displacement;
+  const RelaxResult r = relax(trial, rp);
+  TrialRecord rec;
+  rec.cohesion_force = fc;
+  rec.bonds_broken = r.bonds_broken;
+  rec.max_displacement = r.max_displacement;
+  rec.stable = !r.avalanche && r.bonds_broken == 0;
+  return rec;
+}
+
+World prepare_sample(const PrepareParams& p, PrepareReport& report, const Progress& progress) {
+  const auto start = Clock::now();
+  auto say = [&](const char* phase, double f) {
+    if (progress) progress(phase, f);
+  };
+  say("deposit", 0.0);
+  const std::vector<DiscDef> discs = deposit_ballistic(p.deposition);
+  World world = make_deposit_world(p, discs);
+  report.grains_deposited = static_cast<int>(discs.size());
+  report.deposit = measure_volume_fraction(world);
+  report.mean_grain_weight = mean_grain_weight(world);
+
+  // Settling under gravity with cohesion on every pair within d_c.
+  say("settle", 0.0);
+  auto t = Clock::now();
+  world.mutable_def().solver.velocity_tolerance = 0.0;
+  report.collapse = relax(world, p.collapse);
+  world.mutable_def().solver.velocity_tolerance = p.velocity_tolerance;
+  report.settle = relax(world, p.settle);
+  report.seconds_settle = seconds_since(t);
+  report.settled = measure_volume_fraction(world);
+
+  // From here on the living-quicksand rules: only bonded contacts are cohesive.
+  world.mutable_def().cohesion = CohesionMode::bonded;
+  world.bond_closed_contacts();
+  double f_hi = world.model().def.material.cohesion_force;
+  if (p.tune_cohesion) {
+    // Downward search: halve until unstable, then bisect the bracket to p.bracket.
+    say("tune", 0.0);
+    t = Clock::now();
+    double f_lo = 0.0;
+    const double floor = 1e-4 * f_hi;
+    for (double f = 0.5 * f_hi; f >= floor; f *= 0.5) {
+      const TrialRecord rec = test_stability(world, f, p.test_time, p.avalanche_displacement);
+      report.trials.push_back(rec);
+      if (!rec.stable) {
+        f_lo = f;
+        break;
+      }
+      f_hi = f;
+    }
+    while (f_lo > 0.0 && f_hi - f_lo > p.bracket * f_hi) {
+      const double f = 0.5 * (f_lo + f_hi);
+      const TrialRecord rec = test_stability(world, f, p.test_time, p.avalanche_displacement);
+      report.trials.push_back(rec);
+      (rec.stable ? f_hi : f_lo) = f;
+      say("tune", std::min(1.0, p.bracket * f_hi / (f_hi - f_lo)));
+    }
+    report.seconds_tune = seconds_since(t);
+  }
+  world.set_cohesion_force(f_hi);
+  report.cohesion_force = f_hi;
+  report.bond_number = f_hi / report.mean_grain_weight;
+
+  // Loose-end removal.
+  t = Clock::now();
+  if (p.removal != Removal::none) {
+    say("remove", 0.0);
+    const VolumeFraction vf = measure_volume_fraction(world);
+    const double band = (vf.band_high - vf.band_low) * (world.model().def.x_max);
+    double band_area = vf.bulk * band;
+    const ContactGraph graph = closed_contact_graph(world);
+    const auto& pos = world.state().position;
+    const auto& rad = world.model().radius;
+    std::function<bool(int)> keep_going;
+    if (p.removal == Removal::to_target) {
+      keep_going = [&](int node) {
+        band_area -= disc_area_in_band(pos[node].y, rad[node], vf.band_low, vf.band_high);
+        return band_area / band > p.target_volume_fraction;
+      };
+      if (vf.bulk <= p.target_volume_fraction) keep_going = {};
+    }
+    std::vector<int> removed;
+    if (p.removal == Removal::all || vf.bulk > p.target_volume_fraction) {
+      removed =
+          remove_loose_ends(graph, derive_seed(p.deposition.seed, 0x6c6f6f7365ULL), keep_going);
+    }
+    world.remove_discs(removed);
+    report.removed = static_cast<int>(removed.size());
+  }
+  report.final = measure_volume_fraction(world);
+  const TrialRecord check = test_stability(world, f_hi, p.check_time, p.avalanche_displacement);
+  report.stable_after_removal = check.stable;
+  report.check.bonds_broken = check.bonds_broken;
+  report.check.max_displacement = check.max_displacement;
+  report.seconds_remove = seconds_since(t);
+  report.seconds_total = seconds_since(start);
+  say("done", 1.0);
+  return world;
+}
+
+}  // namespace qs::prep
