@@ -163,6 +163,18 @@ TEST(SceneErrors, TomlSyntaxErrorsGiveLineAndColumn) {
   EXPECT_NE(e.find("invalid TOML"), std::string::npos);
 }
 
+// Found by the fuzzer: toml++ 3.3.0 has undefined behaviour on some non-ASCII characters where
+// only ASCII is valid, so the parser rejects them first; strings and comments keep them.
+TEST(SceneErrors, NonAsciiOutsideStringsIsRejectedBeforeToml) {
+  EXPECT_EQ(error_of("# T]\n\n[Owatle2d_jitt\xd2\x8d \n"),
+            "scene.toml:3:15: invalid TOML: a non-ASCII character outside a string or comment");
+  const Scene s =
+      parse_scene(std::string(minimal) + "[scene]\nname = \"Sandk\xc3\xb6rner\" # \xc3\xb6\n",
+                  "scene.toml", std::vector<Override>{{"scene.units=\xc2\xb5m"}});
+  EXPECT_EQ(s.name, "Sandk\xc3\xb6rner");
+  EXPECT_EQ(s.units, "\xc2\xb5m");
+}
+
 TEST(SceneErrors, BadOverrides) {
   EXPECT_EQ(error_of(minimal, {"solver.dt"}), "--set solver.dt: expected key.path=value");
   EXPECT_NE(error_of(minimal, {"particles.3.count=1"}).find("is not an index in [0, 1)"),
