@@ -126,6 +126,7 @@ void encode_def(Encoder& e, const WorldDef& d) {
   e.f64(d.solver.tolerance);
   e.i64(d.solver.min_sweeps);
   e.i64(d.solver.max_sweeps);
+  e.f64(d.solver.velocity_tolerance);
   e.u64(d.solver.seed);
   e.f64(d.solver.skin);
 }
@@ -150,6 +151,7 @@ WorldDef decode_def(Decoder& in) {
   d.solver.tolerance = in.f64();
   d.solver.min_sweeps = static_cast<int>(in.i64());
   d.solver.max_sweeps = static_cast<int>(in.i64());
+  d.solver.velocity_tolerance = in.f64();
   d.solver.seed = in.u64();
   d.solver.skin = in.f64();
   return d;

@@ -197,6 +197,8 @@ std::uint64_t steps_for(double interval, double dt) {
 void read_solver(TableReader r, SolverSettings& s) {
   s.dt = r.number("dt", s.dt, Range::positive());
   s.tolerance = r.number("tolerance", s.tolerance, Range::positive());
+  s.velocity_tolerance =
+      r.number("velocity_tolerance", s.velocity_tolerance, Range::non_negative());
   s.min_sweeps = static_cast<int>(r.integer("min_sweeps", s.min_sweeps, 1, 1'000'000));
   s.max_sweeps = static_cast<int>(r.integer("max_sweeps", s.max_sweeps, 1, 1'000'000));
   if (s.max_sweeps < s.min_sweeps) {
