@@ -59,6 +59,7 @@ endif()
 
 if(QS_BUILD_BENCH)
   add_subdirectory(bench)
+  add_subdirectory(tools)
 endif()
 
 if(QS_FUZZ)

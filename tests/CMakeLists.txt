@@ -10,9 +10,11 @@ gtest_discover_tests(qs_engine_tests DISCOVERY_TIMEOUT 60)
 
 add_executable(qs_experiments_tests
   experiments/preparation_test.cpp
+  experiments/stability_test.cpp
 )
 target_link_libraries(qs_experiments_tests PRIVATE qs_experiments GTest::gtest_main)
-gtest_discover_tests(qs_experiments_tests DISCOVERY_TIMEOUT 60)
+# One process for the whole executable: its fixtures prepare a sample once for several tests.
+add_test(NAME qs_experiments_tests COMMAND qs_experiments_tests)
 
 add_subdirectory(io)
 add_subdirectory(apps)

@@ -81,6 +81,29 @@ TrialRecord test_stability(const World& sample, double fc, double time,
   return rec;
 }
 
+int remove_loose_ends_from(World& world, Removal removal, double target, std::uint64_t seed) {
+  if (removal == Removal::none) return 0;
+  const VolumeFraction vf = measure_volume_fraction(world);
+  if (removal == Removal::to_target && vf.bulk <= target) return 0;
+  // The band is held where it was before removal; the removal stops at the first grain that
+  // brings the band's area fraction to the target.
+  const WorldDef& def = world.model().def;
+  const double band = (vf.band_high - vf.band_low) * (def.x_max - def.x_min);
+  double band_area = vf.bulk * band;
+  const auto& pos = world.state().position;
+  const auto& rad = world.model().radius;
+  std::function<bool(int)> keep_going;
+  if (removal == Removal::to_target) {
+    keep_going = [&](int node) {
+      band_area -= disc_area_in_band(pos[node].y, rad[node], vf.band_low, vf.band_high);
+      return band_area / band > target;
+    };
+  }
+  const std::vector<int> removed = remove_loose_ends(closed_contact_graph(world), seed, keep_going);
+  world.remove_discs(removed);
+  return static_cast<int>(removed.size());
+}
+
 World prepare_sample(const PrepareParams& p, PrepareReport& report, const Progress& progress) {
   const auto start = Clock::now();
   auto say = [&](const char* phase, double f) {
@@ -139,27 +162,9 @@ World prepare_sample(const PrepareParams& p, PrepareReport& report, const Progre
   t = Clock::now();
   if (p.removal != Removal::none) {
     say("remove", 0.0);
-    const VolumeFraction vf = measure_volume_fraction(world);
-    const double band = (vf.band_high - vf.band_low) * (world.model().def.x_max);
-    double band_area = vf.bulk * band;
-    const ContactGraph graph = closed_contact_graph(world);
-    const auto& pos = world.state().position;
-    const auto& rad = world.model().radius;
-    std::function<bool(int)> keep_going;
-    if (p.removal == Removal::to_target) {
-      keep_going = [&](int node) {
-        band_area -= disc_area_in_band(pos[node].y, rad[node], vf.band_low, vf.band_high);
-        return band_area / band > p.target_volume_fraction;
-      };
-      if (vf.bulk <= p.target_volume_fraction) keep_going = {};
-    }
-    std::vector<int> removed;
-    if (p.removal == Removal::all || vf.bulk > p.target_volume_fraction) {
-      removed =
-          remove_loose_ends(graph, derive_seed(p.deposition.seed, 0x6c6f6f7365ULL), keep_going);
-    }
-    world.remove_discs(removed);
-    report.removed = static_cast<int>(removed.size());
+    report.removed =
+        remove_loose_ends_from(world, p.removal, p.target_volume_fraction,
+                               derive_seed(p.deposition.seed, 0x6c6f6f7365ULL));  // "loose"
   }
   report.final = measure_volume_fraction(world);
   const TrialRecord check = test_stability(world, f_hi, p.check_time, p.avalanche_displacement);

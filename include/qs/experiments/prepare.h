@@ -88,6 +88,11 @@ World prepare_sample(const PrepareParams& params, PrepareReport& report,
 // The world of a deposit before settling (all_in_range cohesion at the settling F_c).
 World make_deposit_world(const PrepareParams& params, const std::vector<DiscDef>& discs);
 
+// Removes loose ends from a sample (closed contacts of its last step) in an order drawn from
+// `seed`, until none is left (Removal::all) or the bulk fraction reaches `target`
+// (Removal::to_target). Returns the number of grains removed.
+int remove_loose_ends_from(World& world, Removal removal, double target, std::uint64_t seed);
+
 // Volume fraction of a world with the project's definition (bins 2 <d>, margin 5 <d>).
 VolumeFraction measure_volume_fraction(const World& world);
 

@@ -1,0 +1,106 @@
+// A prepared sample is barely stable: it holds at its own F_c for a long time, and collapses at
+// 0.9 F_c (docs/preparation.md section 3). One small sample is prepared for the whole suite.
+#include <gtest/gtest.h>
+
+#include <memory>
+
+#include "qs/experiments/prepare.h"
+
+namespace qs::prep {
+namespace {
+
+PrepareParams small_sample() {
+  PrepareParams p;
+  p.deposition.grains = 250;
+  p.deposition.width = 16.0;
+  p.deposition.seed = 3;
+  return p;
+}
+
+class PreparedSample : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    report_ = std::make_unique<PrepareReport>();
+    sample_ = std::make_unique<World>(prepare_sample(small_sample(), *report_));
+  }
+  static void TearDownTestSuite() {
+    sample_.reset();
+    report_.reset();
+  }
+  static std::unique_ptr<World> sample_;
+  static std::unique_ptr<PrepareReport> report_;
+};
+std::unique_ptr<World> PreparedSample::sample_;
+std::unique_ptr<PrepareReport> PreparedSample::report_;
+
+TEST_F(PreparedSample, CohesionWasTunedToAOnePercentBracket) {
+  ASSERT_FALSE(report_->trials.empty());
+  // The last unstable trial lies within 1 % below the kept F_c.
+  double highest_unstable = 0.0;
+  for (const TrialRecord& t : report_->trials) {
+    if (!t.stable) highest_unstable = std::max(highest_unstable, t.cohesion_force);
+    if (t.stable) {
+      EXPECT_GE(t.cohesion_force, report_->cohesion_force);
+    }
+  }
+  EXPECT_GT(highest_unstable, 0.0);
+  EXPECT_LT(report_->cohesion_force - highest_unstable, 0.01 * report_->cohesion_force);
+  EXPECT_EQ(sample_->model().def.material.cohesion_force, report_->cohesion_force);
+  EXPECT_EQ(sample_->model().def.cohesion, CohesionMode::bonded);
+}
+
+TEST_F(PreparedSample, HoldsForALongTimeWithoutBreaksOrMotion) {
+  // 100 time units (4x the test time of the search), no bond may break and no grain may move more
+  // than 1 % of a mean diameter.
+  const TrialRecord r = test_stability(*sample_, report_->cohesion_force, 100.0, 0.05);
+  EXPECT_TRUE(r.stable);
+  EXPECT_EQ(r.bonds_broken, 0);
+  EXPECT_LT(r.max_displacement, 0.01);
+}
+
+TEST_F(PreparedSample, CollapsesAtNinetyPercentOfItsCohesion) {
+  const TrialRecord r = test_stability(*sample_, 0.9 * report_->cohesion_force, 25.0, 0.05);
+  EXPECT_FALSE(r.stable);
+}
+
+TEST_F(PreparedSample, VolumeFractionsAreLooseAndOrdered) {
+  // Ballistic deposit < settled (compaction under gravity), and every grain kept (no removal).
+  EXPECT_LT(report_->deposit.bulk, report_->settled.bulk);
+  EXPECT_EQ(report_->removed, 0);
+  EXPECT_GT(report_->settled.bulk, 0.3);
+  EXPECT_LT(report_->settled.bulk, 0.6);
+}
+
+TEST_F(PreparedSample, RemovalStopsAtTheTargetVolumeFraction) {
+  World all = *sample_;
+  const int removed_all = remove_loose_ends_from(all, Removal::all, 0.0, 7);
+  const double nu_max = report_->settled.bulk;
+  const double nu_min = measure_volume_fraction(all).bulk;
+  ASSERT_LT(nu_min, nu_max - 0.02);
+  // No loose end is left: every remaining grain has zero or at least two contacts.
+  World relaxed = all;
+  relaxed.step();
+  const ContactGraph g = closed_contact_graph(relaxed);
+  std::vector<int> coordination(g.nodes, 0);
+  for (const auto& [a, b] : g.edges) {
+    ++coordination[a];
+    ++coordination[b];
+  }
+  int loose = 0;
+  for (int i = 0; i < g.nodes; ++i)
+    loose += (coordination[i] + g.wall_contacts[i] == 1) ? 1 : 0;
+  EXPECT_EQ(loose, 0);
+  // The removal stops at the first grain that brings the (fixed) band to the target: one grain's
+  // area over the band is ~0.001 here; the surface may move a little when top grains go.
+  const double target = 0.5 * (nu_min + nu_max);
+  World part = *sample_;
+  const int removed = remove_loose_ends_from(part, Removal::to_target, target, 7);
+  EXPECT_GT(removed, 0);
+  EXPECT_LT(removed, removed_all);
+  EXPECT_NEAR(measure_volume_fraction(part).bulk, target, 0.005);
+  const TrialRecord check = test_stability(part, report_->cohesion_force, 25.0, 0.05);
+  EXPECT_TRUE(check.stable);
+}
+
+}  // namespace
+}  // namespace qs::prep

@@ -1,0 +1,2 @@
+add_executable(qs_prepare_scan prepare_scan.cpp)
+target_link_libraries(qs_prepare_scan PRIVATE qs_experiments)
