@@ -16,5 +16,12 @@ target_link_libraries(qs_experiments_tests PRIVATE qs_experiments GTest::gtest_m
 # One process for the whole executable: its fixtures prepare a sample once for several tests.
 add_test(NAME qs_experiments_tests COMMAND qs_experiments_tests)
 
+# The living-quicksand bonds and experiments (docs/experiments.md).
+add_executable(qs_living_quicksand_tests
+  experiments/bonds_test.cpp
+)
+target_link_libraries(qs_living_quicksand_tests PRIVATE qs_experiments GTest::gtest_main)
+gtest_discover_tests(qs_living_quicksand_tests DISCOVERY_TIMEOUT 60)
+
 add_subdirectory(io)
 add_subdirectory(apps)
