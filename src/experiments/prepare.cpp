@@ -104,7 +104,7 @@ int remove_loose_ends_from(World& world, Removal removal, double target, std::ui
   return static_cast<int>(removed.size());
 }
 
-World prepare_sample(const PrepareParams& p, PrepareReport& report, const Progress& progress) {
+World prepare_maximal(const PrepareParams& p, PrepareReport& report, const Progress& progress) {
   const auto start = Clock::now();
   auto say = [&](const char* phase, double f) {
     if (progress) progress(phase, f);
@@ -157,23 +157,34 @@ World prepare_sample(const PrepareParams& p, PrepareReport& report, const Progre
   world.set_cohesion_force(f_hi);
   report.cohesion_force = f_hi;
   report.bond_number = f_hi / report.mean_grain_weight;
+  report.final = measure_volume_fraction(world);
+  report.seconds_total = seconds_since(start);
+  return world;
+}
 
-  // Loose-end removal.
-  t = Clock::now();
+void finish_sample(World& world, const PrepareParams& p, PrepareReport& report,
+                   const Progress& progress) {
+  const auto t = Clock::now();
   if (p.removal != Removal::none) {
-    say("remove", 0.0);
+    if (progress) progress("remove", 0.0);
     report.removed =
         remove_loose_ends_from(world, p.removal, p.target_volume_fraction,
                                derive_seed(p.deposition.seed, 0x6c6f6f7365ULL));  // "loose"
   }
   report.final = measure_volume_fraction(world);
-  const TrialRecord check = test_stability(world, f_hi, p.check_time, p.avalanche_displacement);
+  const TrialRecord check =
+      test_stability(world, report.cohesion_force, p.check_time, p.avalanche_displacement);
   report.stable_after_removal = check.stable;
   report.check.bonds_broken = check.bonds_broken;
   report.check.max_displacement = check.max_displacement;
   report.seconds_remove = seconds_since(t);
-  report.seconds_total = seconds_since(start);
-  say("done", 1.0);
+  report.seconds_total += report.seconds_remove;
+  if (progress) progress("done", 1.0);
+}
+
+World prepare_sample(const PrepareParams& p, PrepareReport& report, const Progress& progress) {
+  World world = prepare_maximal(p, report, progress);
+  finish_sample(world, p, report, progress);
   return world;
 }
 

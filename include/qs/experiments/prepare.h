@@ -85,6 +85,13 @@ using Progress = std::function<void(const std::string& phase, double fraction)>;
 World prepare_sample(const PrepareParams& params, PrepareReport& report,
                      const Progress& progress = {});
 
+// The first stages: deposition, settling, barely-stable F_c (the maximal-density sample).
+World prepare_maximal(const PrepareParams& params, PrepareReport& report,
+                      const Progress& progress = {});
+// The last stages: loose-end removal per params.removal, then the stability check.
+void finish_sample(World& world, const PrepareParams& params, PrepareReport& report,
+                   const Progress& progress = {});
+
 // The world of a deposit before settling (all_in_range cohesion at the settling F_c).
 World make_deposit_world(const PrepareParams& params, const std::vector<DiscDef>& discs);
 
