@@ -38,7 +38,11 @@ TEST(Cli, HelpAndVersion) {
 
 // Each class of bad input: exit status 2, one line on stderr naming the place, no output folder.
 void expect_rejected(const std::string& args, const std::string& expected_part) {
-  const fs::path dir = scratch("bad");
+  // A folder of its own: ctest runs tests in parallel processes.
+  static int calls = 0;
+  const fs::path dir =
+      scratch(std::string("bad_") + testing::UnitTest::GetInstance()->current_test_info()->name() +
+              "_" + std::to_string(calls++));
   const fs::path out = dir / "out";
   const Result r = run_quicksand(args + " --out " + out.string(), dir);
   EXPECT_EQ(r.status, 2) << args;

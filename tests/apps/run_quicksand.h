@@ -7,6 +7,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <sstream>
 #include <string>
 
@@ -25,9 +26,10 @@ inline std::string read_file(const std::filesystem::path& p) {
   return s.str();
 }
 
-// A fresh folder for one test.
+// A fresh folder for one test (one per build, so that two builds' tests can run at once).
 inline std::filesystem::path scratch(const std::string& name) {
-  const auto dir = std::filesystem::path(testing::TempDir()) / ("qs_apps_" + name);
+  const std::string build = std::to_string(std::hash<std::string>{}(QS_BINARY) % 100000);
+  const auto dir = std::filesystem::path(testing::TempDir()) / ("qs_apps_" + build + "_" + name);
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
   return dir;

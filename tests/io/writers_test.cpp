@@ -4,7 +4,6 @@
 
 #include <filesystem>
 #include <fstream>
-#include <regex>
 #include <sstream>
 
 #include "io/image.h"
@@ -39,10 +38,10 @@ std::string xml_problem(const std::string& xml) {
 }
 
 int attribute(const std::string& xml, const std::string& name) {
-  const std::regex re(name + "=\"([0-9]+)\"");
-  std::smatch m;
-  if (!std::regex_search(xml, m, re)) return -1;
-  return std::stoi(m[1]);
+  const std::string key = name + "=\"";
+  const std::size_t at = xml.find(key);
+  if (at == std::string::npos) return -1;
+  return std::stoi(xml.substr(at + key.size()));
 }
 
 // Number of values in the DataArray called `name`.
