@@ -45,6 +45,9 @@ add_library(qs_experiments
   src/experiments/prepare.cpp
   src/experiments/relax.cpp
   src/experiments/volume_fraction.cpp
+  # living quicksand: experiments and their measurements (docs/experiments.md)
+  src/experiments/depth.cpp
+  src/experiments/plateau.cpp
 )
 target_link_libraries(qs_experiments PUBLIC qs_engine)
 

@@ -19,6 +19,7 @@ add_test(NAME qs_experiments_tests COMMAND qs_experiments_tests)
 # The living-quicksand bonds and experiments (docs/experiments.md).
 add_executable(qs_living_quicksand_tests
   experiments/bonds_test.cpp
+  experiments/analysis_test.cpp
 )
 target_link_libraries(qs_living_quicksand_tests PRIVATE qs_experiments GTest::gtest_main)
 gtest_discover_tests(qs_living_quicksand_tests DISCOVERY_TIMEOUT 60)
