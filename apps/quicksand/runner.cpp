@@ -25,6 +25,12 @@ using qs::io::InputError;
 
 namespace {
 
+// Set by SIGINT or SIGTERM: the loop finishes the step, checkpoints and exits.
+volatile std::sig_atomic_t interrupt_signal = 0;
+void on_interrupt(int signal) {
+  interrupt_signal = signal;
+}
+
 constexpr const char* checkpoint_name = "checkpoint.qsc";
 constexpr const char* series_name = "series.csv";
 constexpr const char* pvd_name = "series.pvd";
@@ -85,7 +91,9 @@ class RunOutputs {
   void start_fresh();
   void start_resumed();
   void after_step(bool last);
-  void write_manifest(bool complete, const std::string& stop_reason);
+  void write_checkpoint();
+  // status: "running", "interrupted" or "complete" (with the final statistics).
+  void write_manifest(const std::string& status, const std::string& stop_reason);
   double wall_seconds() const {
     return setup_.progress.wall_seconds +
            std::chrono::duration<double>(std::chrono::steady_clock::now() - started_).count();
@@ -97,7 +105,6 @@ class RunOutputs {
   void write_series_row();
   void write_frame();
   void write_image();
-  void write_checkpoint();
 
   RunSetup& setup_;
   const RunOptions& options_;
@@ -164,7 +171,7 @@ void RunOutputs::start_fresh() {
   qs::io::write_file_atomic(at("scene.resolved.toml"), setup_.scene.resolved_toml);
   const auto& view = setup_.scene.output.view;
   setup_.progress.view = view ? *view : qs::io::automatic_view(setup_.world);
-  write_manifest(false, "");
+  write_manifest("running", "");
   open_series("wb");
   const std::string header = qs::io::series_header(setup_.scene);
   std::fwrite(header.data(), 1, header.size(), series_);
@@ -196,7 +203,7 @@ void RunOutputs::start_resumed() {
   for (std::uint64_t i = p.images; fs::remove(at(image_name(i)), ec); ++i) {
   }
   qs::io::write_file_atomic(at(pvd_name), qs::io::pvd_collection(p.frames));
-  write_manifest(false, "");
+  write_manifest("running", "");
   open_series("ab");
 }
 
@@ -210,7 +217,8 @@ void RunOutputs::after_step(bool last) {
   if (due(o.checkpoint_every) || last) write_checkpoint();
 }
 
-void RunOutputs::write_manifest(bool complete, const std::string& stop_reason) {
+void RunOutputs::write_manifest(const std::string& status, const std::string& stop_reason) {
+  const bool complete = status == "complete";
   const qs::World& world = setup_.world;
   const qs::State& state = world.state();
   const qs::StepStats& stats = world.last_stats();
@@ -224,7 +232,7 @@ void RunOutputs::write_manifest(bool complete, const std::string& stop_reason) {
        ", \"build_type\": " + json_string(qs::io::build_type()) +
        ", \"compiler\": " + json_string(qs::io::compiler()) +
        ", \"build_flags\": " + json_string(qs::io::build_flags()) + "},\n";
-  j += "  \"status\": " + json_string(complete ? "complete" : "running") + ",\n";
+  j += "  \"status\": " + json_string(status) + ",\n";
   j += "  \"command\": " + json_strings(options_.command_line) + ",\n";
   j += "  \"scene_file\": " + json_string(setup_.scene.file.string()) + ",\n";
   j += "  \"overrides\": " + json_strings(setup_.overrides) + ",\n";
@@ -342,6 +350,9 @@ int execute_run(RunSetup& setup, const RunOptions& options) {
   const qs::io::StopSpec& stop = setup.scene.stop;
   const double grains = static_cast<double>(std::max<std::size_t>(1, dynamic_count(world.model())));
   Progress progress(options.progress, world.state().step, stop.steps, world.model().def.solver.dt);
+  interrupt_signal = 0;
+  std::signal(SIGINT, on_interrupt);
+  std::signal(SIGTERM, on_interrupt);
   while (!run_finished(setup)) {
     world.step();
     const qs::StepStats& stats = world.last_stats();
@@ -360,10 +371,19 @@ int execute_run(RunSetup& setup, const RunOptions& options) {
       std::fflush(nullptr);
       std::raise(SIGKILL);
     }
+    if (interrupt_signal != 0) {
+      progress.finish();
+      outputs.write_checkpoint();
+      outputs.write_manifest("interrupted", "");
+      std::fprintf(stderr,
+                   "quicksand: interrupted at step %llu; continue with: quicksand resume %s\n",
+                   static_cast<unsigned long long>(world.state().step), setup.folder.c_str());
+      return 128 + static_cast<int>(interrupt_signal);
+    }
   }
   progress.finish();
   const std::string reason = stop_reason(setup);
-  outputs.write_manifest(true, reason);
+  outputs.write_manifest("complete", reason);
   if (options.progress != ProgressMode::quiet) {
     const qs::State& state = world.state();
     std::printf("quicksand: %s after %llu steps (t = %.6g, %s); %zu frames, %llu images; %.1f s\n",

@@ -100,6 +100,31 @@ TEST(Resume, KilledTwiceStillEqualsTheUninterruptedRun) {
   expect_same_folder(full / "frames", cut / "frames");
 }
 
+// Ctrl-C (SIGINT) at an arbitrary moment: the run checkpoints the step it is on and exits 130;
+// resuming gives the uninterrupted result whatever the moment was.
+TEST(Resume, InterruptedAtAnyMomentResumesExactly) {
+  const fs::path dir = scratch("resume_interrupt");
+  const std::string scene = example("settling_pile.toml");
+  const std::string sets = " --set stop.steps=400 --set output.image_interval=0 -q";
+  const fs::path full = dir / "full";
+  const fs::path cut = dir / "cut";
+  ASSERT_EQ(run_quicksand("run " + scene + sets + " --out " + full.string(), dir).status, 0);
+  const Result interrupted = run_quicksand("run " + scene + sets + " --out " + cut.string(), dir,
+                                           "timeout --preserve-status -s INT 0.4");
+  if (interrupted.status == 130) {
+    EXPECT_NE(interrupted.err.find("interrupted at step"), std::string::npos) << interrupted.err;
+    EXPECT_NE(read_file(cut / "manifest.json").find("\"status\": \"interrupted\""),
+              std::string::npos);
+    ASSERT_EQ(run_quicksand("resume " + cut.string() + " -q", dir).status, 0);
+  } else {
+    ASSERT_EQ(interrupted.status, 0) << "finished before the signal: " << interrupted.err;
+  }
+  EXPECT_EQ(state_hash(cut), state_hash(full));
+  expect_same_file(full / "series.csv", cut / "series.csv");
+  expect_same_file(full / "series.pvd", cut / "series.pvd");
+  expect_same_folder(full / "frames", cut / "frames");
+}
+
 TEST(Resume, DamagedCheckpointIsRefused) {
   const fs::path dir = scratch("resume_damaged");
   const fs::path run = dir / "run";

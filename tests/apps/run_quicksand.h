@@ -35,12 +35,14 @@ inline std::filesystem::path scratch(const std::string& name) {
   return dir;
 }
 
-// `args` is pasted into a shell command line: keep it free of quotes.
-inline Result run_quicksand(const std::string& args, const std::filesystem::path& dir) {
+// `args` is pasted into a shell command line: keep it free of quotes. `wrapper` is a command
+// that runs the binary, e.g. "timeout -s INT 1".
+inline Result run_quicksand(const std::string& args, const std::filesystem::path& dir,
+                            const std::string& wrapper = "") {
   const std::string out = (dir / "stdout.txt").string();
   const std::string err = (dir / "stderr.txt").string();
-  const std::string command = std::string("cd '") + QS_SOURCE_DIR + "' && '" + QS_BINARY + "' " +
-                              args + " > '" + out + "' 2> '" + err + "'";
+  const std::string command = std::string("cd '") + QS_SOURCE_DIR + "' && " + wrapper + " '" +
+                              QS_BINARY + "' " + args + " > '" + out + "' 2> '" + err + "'";
   const int raw = std::system(command.c_str());
   Result r;
   if (WIFEXITED(raw)) r.status = WEXITSTATUS(raw);
