@@ -18,6 +18,11 @@ option(QS_FUZZ "Build the libFuzzer targets (needs clang++)" OFF)
 # Bit-reproducibility: no contraction of a*b+c into FMA, never fast-math (docs/decisions).
 add_compile_options(-ffp-contract=off -fno-fast-math)
 add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
+# g++ 12 reports false -Wrestrict overlaps inside std::string concatenation at -O3 (GCC bug
+# 105329); the warning has no other use here.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  add_compile_options(-Wno-restrict)
+endif()
 if(QS_WERROR)
   add_compile_options(-Werror)
 endif()
@@ -35,9 +40,12 @@ add_library(qs_engine
   src/engine/geometry.cpp
   src/engine/hash.cpp
   src/engine/solver.cpp
+  src/engine/solver_fast.cpp
   src/engine/world.cpp
 )
 target_include_directories(qs_engine PUBLIC include)
+find_package(Threads REQUIRED)
+target_link_libraries(qs_engine PUBLIC Threads::Threads)  # the colored solver kernel
 
 add_library(qs_experiments
   src/experiments/deposition.cpp
@@ -48,11 +56,30 @@ add_library(qs_experiments
   # living quicksand: experiments and their measurements (docs/experiments.md)
   src/experiments/depth.cpp
   src/experiments/plateau.cpp
+  src/experiments/living.cpp
+  src/experiments/penetration.cpp
+  src/experiments/pullout.cpp
+  src/experiments/shear.cpp
 )
 target_link_libraries(qs_experiments PUBLIC qs_engine)
 
 add_subdirectory(src/io)
 add_subdirectory(apps/quicksand)
+# The study's analysis and report tables (docs/analysis.md); standard library only.
+add_subdirectory(src/study)
+add_subdirectory(apps/qs_analyze)
+# The study's runner: independent tasks on local cores and, optionally, MPI ranks.
+option(QS_MPI "Build the study runner with MPI (Debian's libopenmpi-dev)" OFF)
+add_library(qs_sweep src/study/sweep.cpp src/study/ranks.cpp)
+target_include_directories(qs_sweep PUBLIC include)
+target_link_libraries(qs_sweep PUBLIC Threads::Threads)
+if(QS_MPI)
+  find_package(MPI REQUIRED COMPONENTS CXX)
+  target_link_libraries(qs_sweep PUBLIC MPI::MPI_CXX)
+  target_compile_definitions(qs_sweep PRIVATE QS_WITH_MPI)
+endif()
+add_library(qs_study_runner src/study/study.cpp)
+target_link_libraries(qs_study_runner PUBLIC qs_sweep qs_experiments qs_io)
 
 if(QS_BUILD_TESTS)
   enable_testing()
@@ -63,6 +90,7 @@ endif()
 if(QS_BUILD_BENCH)
   add_subdirectory(bench)
   add_subdirectory(tools)
+  add_subdirectory(tools/experiments)  # long living-quicksand runs (docs/experiments.md)
 endif()
 
 if(QS_FUZZ)

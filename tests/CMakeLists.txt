@@ -4,6 +4,7 @@ add_executable(qs_engine_tests
   engine/rng_test.cpp
   engine/contact_law_test.cpp
   engine/pile_test.cpp
+  engine/solver_kernel_test.cpp
 )
 target_link_libraries(qs_engine_tests PRIVATE qs_engine GTest::gtest_main)
 gtest_discover_tests(qs_engine_tests DISCOVERY_TIMEOUT 60)
@@ -26,3 +27,8 @@ gtest_discover_tests(qs_living_quicksand_tests DISCOVERY_TIMEOUT 60)
 
 add_subdirectory(io)
 add_subdirectory(apps)
+add_subdirectory(study)
+
+add_executable(qs_sweep_tests study/sweep_test.cpp)
+target_link_libraries(qs_sweep_tests PRIVATE qs_sweep GTest::gtest_main)
+gtest_discover_tests(qs_sweep_tests DISCOVERY_TIMEOUT 60)

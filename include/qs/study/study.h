@@ -1,0 +1,63 @@
+// A study: the grid the paper ran (docs/study.md). Sample seeds are prepared once (deposition,
+// settling, barely-stable F_c), each reduced by loose-end removal to every requested density, and
+// every (density, seed, intruder position, force) is one penetration run. Both phases are sets of
+// independent tasks (sweep.h): parallel on local cores, shared across MPI ranks, resumable.
+#pragma once
+
+#include <filesystem>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "qs/experiments/penetration.h"
+#include "qs/experiments/prepare.h"
+#include "qs/study/ranks.h"
+#include "qs/study/sweep.h"
+
+namespace qs::study {
+
+struct DensitySpec {
+  std::string label;  // folder name and runs.csv label: "max", "min", "0.40"
+  prep::Removal removal = prep::Removal::none;
+  double target = 0.0;  // bulk volume fraction for Removal::to_target
+};
+
+struct StudySpec {
+  prep::PrepareParams prepare;  // deposition.seed is the first seed
+  int seeds = 3;
+  std::vector<DensitySpec> densities;
+  std::vector<double> forces;      // F_d / F_c
+  std::vector<double> intruder_x;  // fractions of the width
+  experiments::PenetrationParams penetration;
+  std::string source_name;  // the study file, kept in each sample's checkpoint
+  std::string source_text;
+  std::vector<std::string> overrides;
+};
+
+struct StudyOptions {
+  int jobs = 1;
+  const Ranks* ranks = nullptr;  // null: one process
+  // Phase name ("samples" or "runs") and its progress.
+  std::function<void(const std::string& phase, const SweepProgress&)> progress;
+};
+
+struct StudyOutcome {
+  int samples = 0;
+  int runs = 0;
+  int runs_found_complete = 0;
+  std::vector<std::string> failures;
+};
+
+// Runs (or resumes) the study into `out`, then, on rank 0, gathers runs.csv and samples.csv in
+// grid order (identical whatever the jobs, ranks or interruptions).
+StudyOutcome run_study(const StudySpec& spec, const std::filesystem::path& out,
+                       const StudyOptions& options);
+
+// The folders of the grid, for tools and tests.
+std::filesystem::path sample_folder(const std::filesystem::path& out, std::uint64_t seed);
+std::filesystem::path density_folder(const std::filesystem::path& out, std::uint64_t seed,
+                                     const DensitySpec& density);
+std::filesystem::path run_folder(const std::filesystem::path& out, const DensitySpec& density,
+                                 std::uint64_t seed, std::size_t x_index, double force);
+
+}  // namespace qs::study

@@ -1,0 +1,47 @@
+// Running the independent tasks of a study (samples, penetration runs) on local cores and across
+// MPI ranks, resumable: a task is complete exactly when its folder holds the marker file written
+// atomically after the task returned; a folder without it is a half-written task and is redone.
+#pragma once
+
+#include <filesystem>
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace qs::study {
+
+struct Task {
+  std::string id;                // unique, also the folder name under the phase's root
+  std::filesystem::path folder;  // where the task writes its outputs
+  // Does the work into `folder` (which exists and is empty). Throws on failure.
+  std::function<void(const std::filesystem::path& folder)> run;
+};
+
+struct SweepProgress {
+  int done = 0;  // complete tasks (including those found complete at the start)
+  int total = 0;
+  double eta_seconds = 0.0;  // estimate for the rest, from the mean time per task run so far
+};
+
+struct SweepOptions {
+  int jobs = 1;  // worker threads on this process
+  int rank = 0;  // this process takes the tasks i with i % ranks == rank
+  int ranks = 1;
+  std::function<void(const SweepProgress&)> progress;  // called after each task (serialised)
+};
+
+struct SweepOutcome {
+  int found_complete = 0;             // tasks already complete at the start (resume)
+  int ran = 0;                        // tasks run now
+  std::vector<std::string> failures;  // "id: message"
+};
+
+inline constexpr const char* task_marker = "COMPLETE";
+
+bool task_complete(const std::filesystem::path& folder);
+
+// Runs this rank's share of `tasks`. Tasks already complete are skipped; incomplete folders are
+// cleared first. Each task's outputs must not depend on which worker runs it.
+SweepOutcome run_tasks(const std::vector<Task>& tasks, const SweepOptions& options);
+
+}  // namespace qs::study

@@ -1,0 +1,64 @@
+// The tables a study writes and the analysis reads (docs/analysis.md section 5): runs.csv, one
+// row per penetration run, and samples.csv, one row per prepared sample configuration.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "study/analysis.h"
+
+namespace qs::study {
+
+// Thrown for a table that cannot be read: the message names the file (or "<text>"), the line and
+// the column.
+class TableError : public std::runtime_error {
+ public:
+  explicit TableError(const std::string& message) : std::runtime_error(message) {}
+};
+
+// One row of runs.csv. Columns are found by their header name, in any order; columns not listed
+// here are ignored, so the study may add more.
+struct RunRecord {
+  std::string density_label;               // names the density, e.g. "nu0.43"
+  double target_volume_fraction = 0.0;     // the nu the sample was pruned to
+  double volume_fraction = 0.0;            // the nu measured on the sample
+  std::uint64_t sample_seed = 0;           // the configuration (joins samples.csv)
+  double intruder_x = 0.0;                 // intruder start x (length)
+  double force_over_cohesion = 0.0;        // F_d / F_c
+  double depth_weight_fraction = 0.0;      // w / w_T
+  std::optional<double> average_velocity;  // v_avg (length / time); empty without a plateau
+  bool has_plateau = false;
+  bool reached_floor = false;
+  std::int64_t bonds_broken = 0;
+  std::string run_dir;
+};
+
+// One row of samples.csv.
+struct SampleRecord {
+  std::uint64_t sample_seed = 0;
+  double volume_fraction_max = 0.0;  // after settling, before any removal [QS11 Fig. 1a]
+  double volume_fraction_min = 0.0;  // after removing every loose end [QS11 Fig. 1b]
+  double bond_number = 0.0;          // F_c / (m g_eff) of the barely stable sample
+};
+
+// The exact header names, in the order the study writes them.
+const std::vector<std::string>& run_columns();
+const std::vector<std::string>& sample_columns();
+
+// Parse a whole table; `source` names it in error messages. Booleans are true/false or 1/0; a row
+// with has_plateau true needs an average_velocity. Empty lines are skipped; fields may be quoted
+// ("a, b" with "" for a quote).
+std::vector<RunRecord> parse_runs_csv(std::string_view text, const std::string& source);
+std::vector<SampleRecord> parse_samples_csv(std::string_view text, const std::string& source);
+
+std::vector<RunRecord> read_runs_csv(const std::filesystem::path& path);
+std::vector<SampleRecord> read_samples_csv(const std::filesystem::path& path);
+
+// The part of a record the analysis uses.
+RunResult to_run_result(const RunRecord& record);
+
+}  // namespace qs::study
