@@ -172,6 +172,7 @@ void finish_sample(World& world, const PrepareParams& p, PrepareReport& report,
                                derive_seed(p.deposition.seed, 0x6c6f6f7365ULL));  // "loose"
   }
   report.final = measure_volume_fraction(world);
+  report.final_particles = static_cast<int>(world.model().disc_count());
   const TrialRecord check =
       test_stability(world, report.cohesion_force, p.check_time, p.avalanche_displacement);
   report.stable_after_removal = check.stable;

@@ -71,6 +71,7 @@ struct PrepareReport {
   double bond_number = 0.0;        // F_c / (m_mean g_eff)
   double mean_grain_weight = 0.0;  // m_mean g_eff
   int grains_deposited = 0;
+  int final_particles = 0;
   int removed = 0;
   bool stable_after_removal = false;
   RelaxResult check;
