@@ -2,6 +2,7 @@
 
 #include <bit>
 #include <cstring>
+#include <limits>
 
 #include "io/error.h"
 #include "io/files.h"
@@ -78,6 +79,13 @@ class Decoder {
     return v;
   }
   std::int64_t i64() { return static_cast<std::int64_t>(u64()); }
+  int i32_of_i64() {
+    const std::int64_t v = i64();
+    if (v < std::numeric_limits<int>::min() || v > std::numeric_limits<int>::max()) {
+      fail("an integer out of range");
+    }
+    return static_cast<int>(v);
+  }
   double f64() { return std::bit_cast<double>(u64()); }
   Vec2 vec2() {
     const double x = f64();
@@ -136,7 +144,9 @@ WorldDef decode_def(Decoder& in) {
   d.gravity = in.vec2();
   d.fluid_density = in.f64();
   d.fluid_viscosity = in.f64();
-  d.periodic_x = in.u8() != 0;
+  const std::uint8_t periodic = in.u8();
+  if (periodic > 1) in.fail("bad periodic_x flag");
+  d.periodic_x = periodic == 1;
   d.x_min = in.f64();
   d.x_max = in.f64();
   d.material.friction = in.f64();
@@ -149,8 +159,8 @@ WorldDef decode_def(Decoder& in) {
   d.bond_time = in.f64();
   d.solver.dt = in.f64();
   d.solver.tolerance = in.f64();
-  d.solver.min_sweeps = static_cast<int>(in.i64());
-  d.solver.max_sweeps = static_cast<int>(in.i64());
+  d.solver.min_sweeps = in.i32_of_i64();
+  d.solver.max_sweeps = in.i32_of_i64();
   d.solver.velocity_tolerance = in.f64();
   d.solver.seed = in.u64();
   d.solver.skin = in.f64();
@@ -372,7 +382,7 @@ Checkpoint decode_checkpoint(std::string_view bytes, const std::string& name) {
     return static_cast<Motion>(m);
   });
   c.can_bond = decode_list<std::uint8_t>(in, 1, [&] { return in.u8(); });
-  c.body_index = decode_list<int>(in, 8, [&] { return static_cast<int>(in.i64()); });
+  c.body_index = decode_list<int>(in, 8, [&] { return in.i32_of_i64(); });
   c.state = decode_state(in);
   c.progress = decode_progress(in);
   if (!in.done()) in.fail("unexpected bytes after the data");
