@@ -165,15 +165,22 @@ Range common_range(std::span<const Curve> curves) {
   return r;
 }
 
-CollapseQuality measure_collapse(std::span<const Curve> curves, Range range, std::size_t samples) {
+namespace {
+
+// The two sums of eq. (A5)-(A6) over `samples` evenly spaced x in `range`, divided by `samples`.
+struct CollapseSums {
+  double spread = 0.0;  // mean over x of the variance between curves
+  double scale = 0.0;   // mean over x of the squared mean curve
+};
+
+CollapseSums collapse_sums(std::span<const Curve> curves, Range range, std::size_t samples) {
   const Range common = common_range(curves);
   if (!(range.upper > range.lower) || range.lower < common.lower || range.upper > common.upper) {
     throw AnalysisError("collapse range is empty or outside the curves' common range");
   }
   if (samples < 2) throw AnalysisError("a collapse measure needs at least 2 sample points");
   const double k = static_cast<double>(curves.size());
-  double spread = 0.0;  // sum over x of the variance between curves
-  double scale = 0.0;   // sum over x of the squared mean curve
+  CollapseSums sums;
   for (std::size_t m = 0; m < samples; ++m) {
     const double t = static_cast<double>(m) / static_cast<double>(samples - 1);
     // The last sample is the upper end exactly, so rounding cannot put it outside a curve.
@@ -187,9 +194,15 @@ CollapseQuality measure_collapse(std::span<const Curve> curves, Range range, std
       const double d = interpolate(c, x) - mean;
       variance += d * d;
     }
-    spread += variance / k;
-    scale += mean * mean;
+    sums.spread += variance / k;
+    sums.scale += mean * mean;
   }
+  sums.spread /= static_cast<double>(samples);
+  sums.scale /= static_cast<double>(samples);
+  return sums;
+}
+
+CollapseQuality quality_of(double spread, double scale, Range range) {
   CollapseQuality q;
   q.range = range;
   // All curves zero over the range is a perfect (if trivial) collapse, not 0/0.
@@ -198,13 +211,27 @@ CollapseQuality measure_collapse(std::span<const Curve> curves, Range range, std
   return q;
 }
 
-CollapseSummary summarize_collapse(std::span<const Curve> scaled_curves) {
+}  // namespace
+
+CollapseQuality measure_collapse(std::span<const Curve> curves, Range range, std::size_t samples) {
+  const CollapseSums s = collapse_sums(curves, range, samples);
+  return quality_of(s.spread, s.scale, range);
+}
+
+CollapseSummary summarize_collapse(std::span<const Curve> scaled_curves, std::size_t samples) {
   const Range r = common_range(scaled_curves);
   const double middle = 0.5 * (r.lower + r.upper);
+  const CollapseSums all = collapse_sums(scaled_curves, r, samples);
+  const Range small{r.lower, middle};
+  const Range large{middle, r.upper};
+  // The halves share the whole range's scale, so that they compare absolute spreads: a half's own
+  // mean would inflate the small-force half, where w / w_T is small.
   CollapseSummary s;
-  s.all = measure_collapse(scaled_curves, r);
-  s.small_forces = measure_collapse(scaled_curves, {r.lower, middle});
-  s.large_forces = measure_collapse(scaled_curves, {middle, r.upper});
+  s.all = quality_of(all.spread, all.scale, r);
+  s.small_forces =
+      quality_of(collapse_sums(scaled_curves, small, samples).spread, all.scale, small);
+  s.large_forces =
+      quality_of(collapse_sums(scaled_curves, large, samples).spread, all.scale, large);
   return s;
 }
 

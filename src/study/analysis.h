@@ -108,13 +108,14 @@ CollapseQuality measure_collapse(std::span<const Curve> curves, Range range,
                                  std::size_t samples = 201);
 
 // The collapse over the whole common range and over its lower and upper halves (small and large
-// forces), for curves already scaled.
+// forces), for curves already scaled. The halves are normalised by the whole range's mean squared
+// curve (eq. A6'), so that their qualities compare absolute spreads.
 struct CollapseSummary {
   CollapseQuality all;
   CollapseQuality small_forces;
   CollapseQuality large_forces;
 };
-CollapseSummary summarize_collapse(std::span<const Curve> scaled_curves);
+CollapseSummary summarize_collapse(std::span<const Curve> scaled_curves, std::size_t samples = 201);
 
 // The force at which the interpolated depth curve first reaches `level` (w / w_T), an estimate of
 // the penetration threshold from Fig. 2 (eq. A7). Empty when the curve never reaches it; when

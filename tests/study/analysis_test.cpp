@@ -128,6 +128,19 @@ TEST(Collapse, SpreadOfShiftedLinesIsKnown) {
   EXPECT_NEAR(q.quality, expected, 1e-14);
 }
 
+TEST(Collapse, HalvesShareTheWholeRangeScale) {
+  // A constant offset d: the same spread d^2 / 4 in both halves, so equal qualities, each the
+  // spread over the whole range's mean of (x + d/2)^2.
+  Curve a{"a", 1.0, {{0.0, 0.0, {}}, {4.0, 4.0, {}}}};
+  Curve b{"b", 1.0, {{0.0, 0.2, {}}, {4.0, 4.2, {}}}};
+  const std::vector<Curve> curves = {a, b};
+  const CollapseSummary s = summarize_collapse(curves, 5);  // x = 0, 1, 2, 3, 4
+  const double scale = (0.01 + 1.21 + 4.41 + 9.61 + 16.81) / 5.0;
+  EXPECT_NEAR(s.all.quality, 0.01 / scale, 1e-14);
+  EXPECT_NEAR(s.small_forces.quality, 0.01 / scale, 1e-14);
+  EXPECT_NEAR(s.large_forces.quality, 0.01 / scale, 1e-14);
+}
+
 TEST(Collapse, DegenerateInputsThrow) {
   Curve a{"a", 0.4, {{0.0, 0.0, {}}, {1.0, 1.0, {}}}};
   Curve b{"b", 0.4, {{2.0, 0.0, {}}, {3.0, 1.0, {}}}};
