@@ -8,6 +8,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   clang libclang-rt-14-dev clang-format
   libtomlplusplus-dev libcairo2-dev
+  python3-matplotlib python3-numpy  # the study's figures, run by /usr/bin/python3 (decision 0007)
 )
 
 missing=()
