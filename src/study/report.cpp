@@ -263,6 +263,7 @@ void write_density(Json& j, const DensityReport& d) {
   j.open('{');
   j.field("density_label", d.label);
   j.field("target_volume_fraction", d.target_volume_fraction);
+  j.field("target_given", d.has_target);
   write_mean(j, "volume_fraction", d.volume_fraction);
   j.field("runs", d.runs).field("forces", d.forces).field("sample_seeds", d.sample_seeds);
   j.field("plateau_forces", d.plateau_points.size());
@@ -422,18 +423,26 @@ StudyReport analyze_study(std::span<const RunRecord> runs,
     DensityReport d;
     d.label = curve.label;
     std::vector<double> nu, target;
+    bool every_target = true;
     std::set<std::uint64_t> seeds;
     for (const RunRecord& rec : runs) {
       if (rec.density_label != d.label) continue;
       nu.push_back(rec.volume_fraction);
-      target.push_back(rec.target_volume_fraction);
+      if (rec.target_volume_fraction) {
+        target.push_back(*rec.target_volume_fraction);
+      } else {
+        every_target = false;
+      }
       seeds.insert(rec.sample_seed);
     }
     d.runs = nu.size();
     d.forces = curve.points.size();
     d.sample_seeds = seeds.size();
     d.volume_fraction = average_with_probable_error(nu);
-    d.target_volume_fraction = average_with_probable_error(target).mean;
+    // A density without a target (e.g. "max": no removal) stands for its measured nu.
+    d.has_target = every_target;
+    d.target_volume_fraction =
+        every_target ? average_with_probable_error(target).mean : d.volume_fraction.mean;
     d.depth_threshold = depth_threshold(curve, options.depth_threshold_level);
     fit_velocity(d, r.groups, options);
     if (samples) {

@@ -42,8 +42,10 @@ struct SampleRanges {
 
 struct DensityReport {
   std::string label;
-  double target_volume_fraction = 0.0;  // mean over its runs
-  MeanWithError volume_fraction;        // initial nu over its runs
+  // Mean target nu over its runs; the mean measured nu when any run has no target.
+  double target_volume_fraction = 0.0;
+  bool has_target = false;        // every run had a target
+  MeanWithError volume_fraction;  // initial nu over its runs
   std::size_t runs = 0;
   std::size_t forces = 0;
   std::size_t sample_seeds = 0;            // distinct seeds

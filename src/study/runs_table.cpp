@@ -168,7 +168,7 @@ std::vector<RunRecord> parse_runs_csv(std::string_view text, const std::string& 
     RunRecord rec;
     rec.density_label = r.text("density_label");
     if (rec.density_label.empty()) throw TableError(r.where("density_label") + ": empty");
-    rec.target_volume_fraction = r.number("target_volume_fraction");
+    rec.target_volume_fraction = r.optional_number("target_volume_fraction");
     rec.volume_fraction = r.number("volume_fraction");
     rec.sample_seed = r.integer<std::uint64_t>("sample_seed");
     rec.intruder_x = r.number("intruder_x");

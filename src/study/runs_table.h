@@ -23,8 +23,10 @@ class TableError : public std::runtime_error {
 // One row of runs.csv. Columns are found by their header name, in any order; columns not listed
 // here are ignored, so the study may add more.
 struct RunRecord {
-  std::string density_label;               // names the density, e.g. "nu0.43"
-  double target_volume_fraction = 0.0;     // the nu the sample was pruned to
+  std::string density_label;  // names the density, e.g. "nu0.43"
+  // The nu the sample was pruned to; empty for a density without a target (no removal, or every
+  // loose end removed).
+  std::optional<double> target_volume_fraction;
   double volume_fraction = 0.0;            // the nu measured on the sample
   std::uint64_t sample_seed = 0;           // the configuration (joins samples.csv)
   double intruder_x = 0.0;                 // intruder start x (length)

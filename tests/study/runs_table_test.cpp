@@ -37,7 +37,8 @@ TEST(RunsTable, ReadsEveryColumn) {
   const std::vector<RunRecord> runs = parse_runs_csv(text, "runs.csv");
   ASSERT_EQ(runs.size(), 2u);
   EXPECT_EQ(runs[0].density_label, "nu0.43");
-  EXPECT_DOUBLE_EQ(runs[0].target_volume_fraction, 0.43);
+  ASSERT_TRUE(runs[0].target_volume_fraction);
+  EXPECT_DOUBLE_EQ(*runs[0].target_volume_fraction, 0.43);
   EXPECT_DOUBLE_EQ(runs[0].volume_fraction, 0.4312);
   EXPECT_EQ(runs[0].sample_seed, 7u);
   EXPECT_DOUBLE_EQ(runs[0].intruder_x, 12.5);
@@ -159,6 +160,23 @@ TEST(Report, AnalyzesASmallStudyAndWritesItsFiles) {
     EXPECT_NE(json.str().find(key), std::string::npos) << key;
   }
   EXPECT_EQ(json.str().find("nan"), std::string::npos);
+}
+
+// The study writes an empty target for densities without one ("max": no removal); such a density
+// stands for its measured nu when choosing the Fig. 3 density.
+TEST(Report, DensityWithoutTargetUsesItsMeasuredVolumeFraction) {
+  const std::string text = header + "max,,0.44,1,0,0.5,0.0,,false,false,0,r\n" +
+                           "max,,0.42,2,0,1.0,0.1,,false,false,0,r\n" +
+                           "0.35,0.35,0.351,1,0,1.0,0.3,,false,false,0,r\n";
+  const auto runs = parse_runs_csv(text, "runs.csv");
+  EXPECT_FALSE(runs[0].target_volume_fraction);
+  const StudyReport r = analyze_study(runs, std::nullopt, ReportOptions{});
+  ASSERT_EQ(r.densities.size(), 2u);
+  const DensityReport& max = r.densities[1];
+  ASSERT_EQ(max.label, "max");
+  EXPECT_FALSE(max.has_target);
+  EXPECT_NEAR(max.target_volume_fraction, 0.43, 1e-15);
+  EXPECT_EQ(r.reference_label, "max");
 }
 
 TEST(Report, MissingPlateausBecomeNotesNotFailures) {
