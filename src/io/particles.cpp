@@ -99,8 +99,9 @@ void make_box_fill(const ParticleBlock& b, DiscList& out, const std::string& lab
   }
 }
 
+// "scene.toml:12:1 [particles[0]] 'pile'": where the block is, for messages about its discs.
 std::string block_label(const ParticleBlock& b, std::size_t index) {
-  std::string label = "particles[" + std::to_string(index) + "]";
+  std::string label = b.where.empty() ? "particles[" + std::to_string(index) + "]" : b.where;
   if (!b.name.empty()) label += " '" + b.name + "'";
   return label;
 }
@@ -181,7 +182,7 @@ DiscList make_discs(const Scene& scene) {
         try {
           text = read_text_file(b.path);
         } catch (const InputError& e) {
-          throw InputError(b.where + ": " + label + ".path: " + e.what());
+          throw InputError(b.where + ": particles[" + std::to_string(k) + "].path: " + e.what());
         }
         std::vector<std::string> origin;
         std::vector<DiscDef> read = parse_particle_text(text, b.path.string(), &origin);
@@ -196,7 +197,7 @@ DiscList make_discs(const Scene& scene) {
   for (const BodySpec& body : scene.bodies) {
     out.body_index.push_back(static_cast<int>(out.discs.size()));
     out.discs.push_back(body.disc);
-    out.origin.push_back("body '" + body.name + "'");
+    out.origin.push_back(body.where + " body '" + body.name + "'");
   }
   if (out.discs.size() > 0x7fffffffu) throw InputError(scene.file.string() + ": too many discs");
   return out;
@@ -230,13 +231,19 @@ World build_world(const Scene& scene, const DiscList& discs) {
   }
   if (worst_pair != nullptr) {
     const bool wall = (worst_pair->b & ContactMemory::wall_flag) != 0;
-    const std::string other =
+    std::string other =
         wall ? "walls[" + std::to_string(worst_pair->b & ~ContactMemory::wall_flag) + "]"
              : discs.origin[worst_pair->b];
+    // Two discs of one generated block: name the second by its number only.
+    const std::string& first = discs.origin[worst_pair->a];
+    const std::size_t cut = first.rfind(" disc ");
+    if (!wall && cut != std::string::npos && other.compare(0, cut + 1, first, 0, cut + 1) == 0) {
+      other = other.substr(cut + 1) + " of the same block";
+    }
     char amount[32];
     std::snprintf(amount, sizeof amount, "%.6g", worst);
-    throw InputError(discs.origin[worst_pair->a] + ": initial overlap with " + other + " of " +
-                     amount + " (expected at most world.max_initial_overlap = " +
+    throw InputError(discs.origin[worst_pair->a] + ": initial overlap of " + amount + " with " +
+                     other + " (expected at most world.max_initial_overlap = " +
                      format_number(scene.max_initial_overlap) + ")");
   }
   return world;

@@ -51,6 +51,7 @@ struct ParticleBlock {
 // constant external force and torque.
 struct BodySpec {
   std::string name;
+  std::string where;  // "scene.toml:30:1 [bodies[0]]", for messages
   DiscDef disc;
   Vec2 force;           // force
   double torque = 0.0;  // force length

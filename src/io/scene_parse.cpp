@@ -331,6 +331,7 @@ bool valid_name(std::string_view name) {
 
 BodySpec read_body(TableReader& r, double density, const std::vector<BodySpec>& earlier) {
   BodySpec b;
+  b.where = r.where();
   b.name = r.optional_string("name").value_or("");
   if (!r.has("name")) r.fail_missing("name", "bodies are named, for the time series");
   if (!valid_name(b.name)) {

@@ -64,8 +64,10 @@ TEST(Cli, BadInputIsOneLineAndWritesNothing) {
                   "particles[0].radius: expected a finite number > 0, got -1");
   expect_rejected("run " + pile + " --set particles.0.count=many",
                   "particles[0].count: expected an integer");
-  expect_rejected("run " + pile + " --set particles.0.spacing=0.5",
-                  "initial overlap with particles[0] 'pile' disc");
+  expect_rejected(
+      "run " + pile + " --set particles.0.spacing=0.5",
+      "settling_pile.toml:19:1 [particles[0]] 'pile' disc 278: initial overlap of 0.698711 "
+      "with disc 279 of the same block");
   expect_rejected("run " + pile + " --set particles.0.kind=file",
                   "missing required key 'particles[0].path'");
   expect_rejected("run /no/such/scene.toml", "/no/such/scene.toml: cannot read");

@@ -118,8 +118,8 @@ TEST(InitialOverlap, BeyondTheToleranceIsAnErrorNamingBothDiscs) {
   const std::string scene = "[[particles]]\nkind='file'\npath='p.txt'\n[stop]\nsteps=1\n";
   const Scene s = parse_scene(scene, dir / "scene.toml");
   const std::string e = error_of(s);
-  EXPECT_NE(e.find("p.txt:1: initial overlap with"), std::string::npos) << e;
-  EXPECT_NE(e.find("p.txt:2 of 0.1"), std::string::npos) << e;
+  EXPECT_NE(e.find("p.txt:1: initial overlap of 0.1 with "), std::string::npos) << e;
+  EXPECT_NE(e.find("p.txt:2 (expected at most"), std::string::npos) << e;
   // Within a raised tolerance it is accepted.
   const Scene relaxed = parse_scene(scene, dir / "scene.toml",
                                     std::vector<Override>{{"world.max_initial_overlap=0.2"}});
@@ -129,7 +129,7 @@ TEST(InitialOverlap, BeyondTheToleranceIsAnErrorNamingBothDiscs) {
       "[[bodies]]\nname='b'\nposition=[0,0.2]\n[[walls]]\nkind='half_plane'\npoint=[0,0]\n"
       "normal=[0,1]\n[stop]\nsteps=1\n",
       "scene.toml");
-  EXPECT_NE(error_of(wall).find("body 'b': initial overlap with walls[0] of 0.3"),
+  EXPECT_NE(error_of(wall).find("body 'b': initial overlap of 0.3 with walls[0]"),
             std::string::npos);
 }
 
