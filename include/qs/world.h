@@ -64,6 +64,21 @@ enum class CohesionMode : std::uint8_t {
   bonded = 1,        // only pairs whose persistent `bonded` flag is set (living quicksand)
 };
 
+// Which implementation sweeps the contact rows (docs/decisions/0006-solver-performance.md). All
+// solve eqs. (8)-(14) to the same tolerance; they differ in speed and in the visiting order.
+enum class SolverKernel : std::uint8_t {
+  // The scalar reference: ContactRow records in a fresh uniformly random permutation per sweep.
+  reference = 0,
+  // Same order distribution (a fresh uniformly random permutation per sweep from State::rng),
+  // compact 128-byte rows, prefetching, no work for provably idle rows. Agrees with `reference`
+  // within the solver tolerance (tests/engine/solver_kernel_test.cpp); not bit-identical to it.
+  fast = 1,
+  // Graph-coloured Gauss-Seidel: rows of one colour share no disc; each step the rows are
+  // coloured greedily in a random order and each sweep visits the colours in a fresh random
+  // order. Runs on `threads` threads; bit-identical for any thread count.
+  colored = 2,
+};
+
 struct SolverSettings {
   double dt = 1e-3;         // time step (time), > 0
   double tolerance = 1e-4;  // global relative criterion eq. (14), > 0
@@ -74,6 +89,11 @@ struct SolverSettings {
   double velocity_tolerance = 0.0;
   std::uint64_t seed = 1;  // seeds the sweep-order generator
   double skin = 0.0;       // extra candidate distance (length) beyond eq. (15), >= 0
+  SolverKernel kernel = SolverKernel::fast;
+  // Over-relaxation factor omega of the projected Gauss-Seidel update (R <- proj(R - omega k U));
+  // 1 is plain NSGS. The fixed point is the same for any omega in (0, 2). Not used by `reference`.
+  double relaxation = 1.0;
+  int threads = 1;  // worker threads of the `colored` kernel, >= 1
 };
 
 struct WorldDef {

@@ -26,6 +26,16 @@ SolveResult solve_rows(std::span<ContactRow> rows, std::span<BodyVelocity> veloc
                        const SolverSettings& settings, double friction, bool rolling, Rng& rng,
                        std::vector<std::uint32_t>& order);
 
+// The optimised kernels of SolverSettings::kernel (`fast`, `colored`; solver_fast.cpp). They read
+// and write the same rows and velocities as solve_rows and solve eqs. (8)-(14) to the same
+// tolerance; `relaxation` and `threads` come from the settings.
+SolveResult solve_rows_fast(std::span<ContactRow> rows, std::span<BodyVelocity> velocity,
+                            const SolverSettings& settings, double friction, bool rolling,
+                            Rng& rng);
+SolveResult solve_rows_colored(std::span<ContactRow> rows, std::span<BodyVelocity> velocity,
+                               const SolverSettings& settings, double friction, bool rolling,
+                               Rng& rng);
+
 // Fisher-Yates shuffle of `order` with the project's generator.
 void shuffle(std::span<std::uint32_t> order, Rng& rng);
 

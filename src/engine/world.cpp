@@ -217,9 +217,23 @@ void World::step() {
   // 4-5. Warm start from the previous step's forces, then sweep.
   start = Clock::now();
   detail::apply_row_forces(rows_, solver_velocity_);
-  const detail::SolveResult solve =
-      detail::solve_rows(rows_, solver_velocity_, settings, material.friction,
-                         material.rolling_friction > 0.0, state_.rng, order_);
+  const bool rolling = material.rolling_friction > 0.0;
+  detail::SolveResult solve;
+  switch (settings.kernel) {
+    case SolverKernel::reference:
+      solve = detail::solve_rows(rows_, solver_velocity_, settings, material.friction, rolling,
+                                 state_.rng, order_);
+      break;
+    case SolverKernel::colored:
+      solve = detail::solve_rows_colored(rows_, solver_velocity_, settings, material.friction,
+                                         rolling, state_.rng);
+      break;
+    case SolverKernel::fast:
+    default:
+      solve = detail::solve_rows_fast(rows_, solver_velocity_, settings, material.friction, rolling,
+                                      state_.rng);
+      break;
+  }
   stats_.sweeps = solve.sweeps;
   stats_.residual = solve.residual;
   stats_.max_velocity_correction = solve.max_velocity_correction;

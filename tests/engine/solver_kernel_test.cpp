@@ -1,0 +1,166 @@
+// The optimised solver kernels against the scalar reference (SolverSettings::kernel), and the
+// coloured kernel's independence of the thread count.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "scenes.h"
+
+namespace qs {
+namespace {
+
+// A 240-disc pile, periodic in x (no frictional side walls, whose share of the load statics leaves
+// open), with friction, rolling friction and cohesion, settled with the reference kernel.
+World settled_pile(std::uint64_t seed) {
+  WorldDef def;
+  def.solver.dt = 0.01;
+  def.solver.tolerance = 1e-4;
+  def.solver.min_sweeps = 1;
+  def.solver.seed = seed;
+  def.solver.kernel = SolverKernel::reference;
+  def.material.friction = 0.3;
+  def.material.rolling_friction = 0.05;
+  def.material.cohesion_force = 0.2;
+  def.material.cohesion_range = 0.02;
+  def.periodic_x = true;
+  def.x_max = 13.0;
+  World world(def);
+  test::fill_box(world, 240, 13.0, seed, 0.4, 0.6, false);
+  for (int s = 0; s < 1000; ++s)
+    world.step();
+  return world;
+}
+
+double max_position_difference(const World& a, const World& b) {
+  double d = 0.0;
+  for (std::size_t i = 0; i < a.model().disc_count(); ++i)
+    d = std::max(d, length(a.state().position[i] - b.state().position[i]));
+  return d;
+}
+
+double max_velocity_difference(const World& a, const World& b) {
+  double d = 0.0;
+  for (std::size_t i = 0; i < a.model().disc_count(); ++i) {
+    d = std::max(d, length(a.state().velocity[i] - b.state().velocity[i]));
+    d = std::max(d, std::abs(a.state().angular_velocity[i] - b.state().angular_velocity[i]) * 0.5);
+  }
+  return d;
+}
+
+// With omega = 1 the fast kernel draws the same permutations and performs the same floating-point
+// operations as the reference, so it follows the same trajectory; only the sign of a zero force
+// can differ. Stated tolerance: 1e-12 (length) after 200 steps of a settling pile.
+TEST(SolverKernel, FastFollowsTheReferenceTrajectory) {
+  WorldDef def;
+  def.solver.dt = 0.01;
+  def.solver.tolerance = 1e-4;
+  def.solver.min_sweeps = 1;
+  def.material.rolling_friction = 0.05;
+  def.material.cohesion_force = 0.2;
+  def.material.cohesion_range = 0.02;
+  def.solver.kernel = SolverKernel::reference;
+  World reference(def);
+  test::fill_box(reference, 300, 15.0, 3);
+  World fast = reference;
+  fast.mutable_def().solver.kernel = SolverKernel::fast;
+  for (int s = 0; s < 200; ++s) {
+    reference.step();
+    fast.step();
+    ASSERT_EQ(reference.last_stats().sweeps, fast.last_stats().sweeps) << "step " << s;
+  }
+  EXPECT_LT(max_position_difference(reference, fast), 1e-12);
+  EXPECT_LT(max_velocity_difference(reference, fast), 1e-12);
+}
+
+// Different visiting orders (coloured, over-relaxed) reach the same solution of one step: from the
+// same settled state, one step solved to eps = 1e-7 (at most 20000 sweeps; cohesion and rolling
+// keep the residual from falling much lower) gives end-of-step velocities within 1e-5 (length /
+// time, 1e-3 of g dt; measured 1.3e-6) and a floor force within 1e-4 of the reference's
+// (measured 5e-6). This is the stated agreement tolerance of the kernels.
+TEST(SolverKernel, AllKernelsSolveOneStepToTheSameAnswer) {
+  const World pile = settled_pile(5);
+  auto one_step = [&](SolverKernel kernel, double omega, int threads) {
+    World w = pile;
+    w.mutable_def().solver.kernel = kernel;
+    w.mutable_def().solver.relaxation = omega;
+    w.mutable_def().solver.threads = threads;
+    w.mutable_def().solver.tolerance = 1e-7;
+    w.mutable_def().solver.max_sweeps = 20000;
+    w.step();
+    return w;
+  };
+  const World reference = one_step(SolverKernel::reference, 1.0, 1);
+  const double floor_reference = reference.wall_loads()[0].force.y;
+  struct Case {
+    SolverKernel kernel;
+    double omega;
+    int threads;
+  };
+  for (const Case c : {Case{SolverKernel::fast, 1.0, 1}, Case{SolverKernel::fast, 1.5, 1},
+                       Case{SolverKernel::colored, 1.0, 1}, Case{SolverKernel::colored, 1.5, 2}}) {
+    const World w = one_step(c.kernel, c.omega, c.threads);
+    SCOPED_TRACE(testing::Message() << "kernel " << static_cast<int>(c.kernel) << " omega "
+                                    << c.omega << " threads " << c.threads);
+    EXPECT_LT(max_velocity_difference(reference, w), 1e-5);
+    EXPECT_NEAR(w.wall_loads()[0].force.y / floor_reference, 1.0, 1e-4);
+  }
+}
+
+// Over-relaxation and colouring keep the physics of a settling pile: the floor of a periodic
+// pile carries its weight (the test of pile_test.cpp) with every kernel.
+TEST(SolverKernel, EveryKernelSettlesAPileOntoItsWeight) {
+  struct Case {
+    SolverKernel kernel;
+    double omega;
+    int threads;
+  };
+  for (const Case c : {Case{SolverKernel::fast, 1.5, 1}, Case{SolverKernel::colored, 1.0, 2}}) {
+    WorldDef def;
+    def.solver.dt = 0.01;
+    def.solver.tolerance = 1e-4;
+    def.solver.min_sweeps = 1;
+    def.solver.kernel = c.kernel;
+    def.solver.relaxation = c.omega;
+    def.solver.threads = c.threads;
+    def.periodic_x = true;
+    def.x_max = 13.0;
+    World world(def);
+    test::fill_box(world, 240, 13.0, 5, 0.4, 0.6, false);
+    for (int s = 0; s < 2500; ++s)
+      world.step();
+    world.mutable_def().solver.tolerance = 1e-8;
+    for (int s = 0; s < 20; ++s)
+      world.step();
+    const double weight = test::total_weight(world);
+    EXPECT_NEAR(-world.wall_loads()[0].force.y / weight, 1.0, 1e-3);
+    EXPECT_LT(max_overlap(world.model(), world.state()), 0.01 * 0.5);
+  }
+}
+
+// Rows of one colour share no movable body, and the residual is summed per fixed block, so the
+// coloured kernel gives the same bits for any number of threads.
+TEST(SolverKernel, ColouredKernelIsBitIdenticalForAnyThreadCount) {
+  auto run = [](int threads) {
+    WorldDef def;
+    def.solver.dt = 0.01;
+    def.solver.tolerance = 1e-5;
+    def.solver.kernel = SolverKernel::colored;
+    def.solver.threads = threads;
+    def.solver.relaxation = 1.2;
+    def.material.rolling_friction = 0.05;
+    def.material.cohesion_force = 0.2;
+    def.material.cohesion_range = 0.02;
+    World world(def);
+    test::fill_box(world, 600, 20.0, 11);
+    for (int s = 0; s < 300; ++s)
+      world.step();
+    return hash_state(world.state());
+  };
+  const std::uint64_t one = run(1);
+  EXPECT_EQ(one, run(2));
+  EXPECT_EQ(one, run(3));
+}
+
+}  // namespace
+}  // namespace qs
