@@ -34,13 +34,24 @@ Progress::Progress(ProgressMode mode, std::uint64_t first_step, std::uint64_t la
       last_step_(std::max(last_step, first_step + 1)),
       dt_(dt),
       start_(Clock::now()),
-      last_print_(start_) {
+      last_print_(start_),
+      window_start_(start_),
+      window_step_(first_step) {
   const double done = static_cast<double>(first_step) / static_cast<double>(last_step_);
   next_decile_ = static_cast<int>(std::floor(done * 10.0)) + 1;
 }
 
-double Progress::steps_per_second(std::uint64_t step) const {
-  const double seconds = std::chrono::duration<double>(Clock::now() - start_).count();
+double Progress::steps_per_second(std::uint64_t step) {
+  const Clock::time_point now = Clock::now();
+  const double window = std::chrono::duration<double>(now - window_start_).count();
+  if (window >= 3.0) {
+    const double rate = static_cast<double>(step - window_step_) / window;
+    recent_rate_ = recent_rate_ > 0.0 ? 0.5 * (recent_rate_ + rate) : rate;
+    window_start_ = now;
+    window_step_ = step;
+  }
+  if (recent_rate_ > 0.0) return recent_rate_;
+  const double seconds = std::chrono::duration<double>(now - start_).count();
   return seconds > 0 ? static_cast<double>(step - first_step_) / seconds : 0.0;
 }
 

@@ -22,13 +22,18 @@ class Progress {
 
  private:
   using Clock = std::chrono::steady_clock;
-  double steps_per_second(std::uint64_t step) const;
+  // Steps per second over the last few seconds (the whole run until then), so that the ETA
+  // follows a run that slows down or speeds up.
+  double steps_per_second(std::uint64_t step);
   ProgressMode mode_;
   std::uint64_t first_step_;
   std::uint64_t last_step_;
   double dt_;
   Clock::time_point start_;
   Clock::time_point last_print_;
+  Clock::time_point window_start_;
+  std::uint64_t window_step_ = 0;
+  double recent_rate_ = 0.0;
   int next_decile_ = 1;
   bool drawn_ = false;
 };
