@@ -459,13 +459,8 @@ std::string read_text_file(const std::filesystem::path& file) {
   return text.str();
 }
 
-Scene load_scene(const std::filesystem::path& file, std::span<const Override> overrides) {
-  return parse_scene(read_text_file(file), file, overrides);
-}
-
-Scene parse_scene(std::string_view text, const std::filesystem::path& file,
-                  std::span<const Override> overrides) {
-  const std::string name = file.string();
+toml::table parse_toml_document(std::string_view text, const std::string& name,
+                                std::span<const Override> overrides) {
   toml::table root;
   check_ascii_outside_strings(text, name);
   try {
@@ -476,6 +471,17 @@ Scene parse_scene(std::string_view text, const std::filesystem::path& file,
   }
   for (const Override& o : overrides)
     apply_override(root, o);
+  return root;
+}
+
+Scene load_scene(const std::filesystem::path& file, std::span<const Override> overrides) {
+  return parse_scene(read_text_file(file), file, overrides);
+}
+
+Scene parse_scene(std::string_view text, const std::filesystem::path& file,
+                  std::span<const Override> overrides) {
+  const std::string name = file.string();
+  toml::table root = parse_toml_document(text, name, overrides);
 
   Scene scene;
   scene.file = file;

@@ -18,6 +18,13 @@
 
 namespace qs::io {
 
+struct Override;
+
+// Parses TOML text (which must be ASCII outside strings) named `name` in messages, and applies
+// the --set overrides in order. Throws InputError naming the place.
+toml::table parse_toml_document(std::string_view text, const std::string& name,
+                                std::span<const Override> overrides);
+
 // "file:line:column" of a node, or the "--set key=value" text for an override.
 std::string describe_source(const toml::source_region& source, const std::string& fallback);
 // "a string", "an integer", ... for messages.
