@@ -1,2 +1,7 @@
 add_executable(qs_settle2d settle2d.cpp)
 target_link_libraries(qs_settle2d PRIVATE qs_engine)
+add_executable(qs_kernel_ab kernel_ab.cpp)
+target_link_libraries(qs_kernel_ab PRIVATE qs_engine)
+add_executable(qs_stream stream.cpp)
+add_executable(qs_scaling scaling.cpp)
+target_link_libraries(qs_scaling PRIVATE qs_engine)

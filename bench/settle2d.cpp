@@ -2,9 +2,11 @@
 // walls at y = 0, x = 0, x = 40, density 1, gravity 1, mu = 0.3, no cohesion, settle for T.
 //
 // usage: qs_settle2d FILE [--T 30] [--dt 0.01] [--tol 1e-4] [--min-sweeps 1]
-//                         [--max-sweeps 10000] [--seed 1]
+//                         [--max-sweeps 10000] [--seed 1] [--kernel reference|fast|colored]
+//                         [--omega 1] [--threads 1] [--out DIR]
 // Prints one `key value` line per metric (time per step, sweeps per step, contact updates per
 // second, max overlap over the mean radius, floor force over the weight, kinetic energy).
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -13,6 +15,7 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "qs/world.h"
@@ -23,7 +26,10 @@ int main(int argc, char** argv) {
     return 2;
   }
   double total_time = 30.0, dt = 0.01, tol = 1e-4;
-  long min_sweeps = 1, max_sweeps = 10000, seed = 1;
+  long min_sweeps = 1, max_sweeps = 10000, seed = 1, threads = 1;
+  double omega = 1.0;
+  std::string kernel = "fast";
+  std::string out_dir;  // --out DIR: final.txt (x y r vx vy w) and ke.txt (t KE), as the peers
   for (int i = 2; i + 1 < argc; i += 2) {
     const std::string key = argv[i];
     const char* v = argv[i + 1];
@@ -39,6 +45,14 @@ int main(int argc, char** argv) {
       max_sweeps = std::atol(v);
     else if (key == "--seed")
       seed = std::atol(v);
+    else if (key == "--kernel")
+      kernel = v;
+    else if (key == "--out")
+      out_dir = v;
+    else if (key == "--omega")
+      omega = std::atof(v);
+    else if (key == "--threads")
+      threads = std::atol(v);
     else {
       std::fprintf(stderr, "qs_settle2d: unknown option %s\n", key.c_str());
       return 2;
@@ -52,6 +66,18 @@ int main(int argc, char** argv) {
   def.solver.min_sweeps = static_cast<int>(min_sweeps);
   def.solver.max_sweeps = static_cast<int>(max_sweeps);
   def.solver.seed = static_cast<std::uint64_t>(seed);
+  def.solver.relaxation = omega;
+  def.solver.threads = static_cast<int>(threads);
+  if (kernel == "reference")
+    def.solver.kernel = qs::SolverKernel::reference;
+  else if (kernel == "fast")
+    def.solver.kernel = qs::SolverKernel::fast;
+  else if (kernel == "colored")
+    def.solver.kernel = qs::SolverKernel::colored;
+  else {
+    std::fprintf(stderr, "qs_settle2d: unknown kernel %s\n", kernel.c_str());
+    return 2;
+  }
   qs::World world(def);
   world.add_wall({qs::WallShape::half_plane, {0.0, 0.0}, {0.0, 1.0}, {}});
   world.add_wall({qs::WallShape::half_plane, {0.0, 0.0}, {1.0, 0.0}, {}});
@@ -83,7 +109,9 @@ int main(int argc, char** argv) {
     weight += m;
 
   const long steps = std::lround(total_time / dt);
-  double sweeps = 0.0, updates = 0.0;
+  double sweeps = 0.0, updates = 0.0, solve_seconds = 0.0, peak_energy = 0.0;
+  double late_solve_seconds = 0.0, late_updates = 0.0;
+  std::vector<std::pair<double, double>> ke_series;
   long capped = 0;
   const auto start = std::chrono::steady_clock::now();
   for (long s = 0; s < steps; ++s) {
@@ -92,12 +120,21 @@ int main(int argc, char** argv) {
     sweeps += st.sweeps;
     updates += static_cast<double>(st.sweeps) * st.candidates;
     capped += st.hit_cap ? 1 : 0;
+    solve_seconds += st.seconds_solve;
+    if (2 * s >= steps) {  // the second half: the settled pile
+      late_solve_seconds += st.seconds_solve;
+      late_updates += static_cast<double>(st.sweeps) * st.candidates;
+    }
+    peak_energy = std::max(peak_energy, st.kinetic_energy);
+    if (!out_dir.empty() && (s + 1) % std::max(1L, std::lround(0.5 / dt)) == 0)
+      ke_series.emplace_back(world.state().time, st.kinetic_energy);
   }
   const double wall =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   const double r_mean = radius_sum / static_cast<double>(n);
   const auto loads = world.wall_loads();
-  std::printf("discs %zu\nsteps %ld\ndt %g\ntolerance %g\n", n, steps, dt, tol);
+  std::printf("discs %zu\nsteps %ld\ndt %g\ntolerance %g\nkernel %s\nomega %g\nthreads %ld\n", n,
+              steps, dt, tol, kernel.c_str(), omega, threads);
   std::printf("loop_seconds %.4f\nseconds_per_step %.6g\nsweeps_per_step %.2f\n", wall,
               wall / static_cast<double>(steps), sweeps / static_cast<double>(steps));
   std::printf("steps_capped %ld\ncontact_updates_per_second %.4g\n", capped, updates / wall);
@@ -105,5 +142,28 @@ int main(int argc, char** argv) {
               qs::max_overlap(world.model(), world.state()) / r_mean);
   std::printf("floor_force_over_weight %.5f\n", -loads[0].force.y / weight);
   std::printf("kinetic_energy %.4g\n", world.last_stats().kinetic_energy);
+  double max_speed = 0.0;
+  for (const qs::Vec2& v : world.state().velocity)
+    max_speed = std::max(max_speed, qs::length(v));
+  std::printf("max_speed %.4g\n", max_speed);
+  // The peers' criterion (../shared/bench/README.md): KE < 1e-6 peak KE and max speed < 0.02.
+  std::printf("settled %d\n",
+              world.last_stats().kinetic_energy < 1e-6 * peak_energy && max_speed < 0.02 ? 1 : 0);
+  std::printf("solve_seconds %.4f\n", solve_seconds);
+  // Solver throughput over the second half of the run (contact row visits per second).
+  std::printf("late_updates_per_solve_second %.4g\n", late_updates / late_solve_seconds);
+  if (!out_dir.empty()) {
+    std::ofstream ke(out_dir + "/ke.txt");
+    for (const auto& [t, e] : ke_series)
+      ke << t << ' ' << e << '\n';
+    std::ofstream fin(out_dir + "/final.txt");
+    fin.precision(12);
+    const qs::State& state = world.state();
+    for (std::size_t i = 0; i < n; ++i) {
+      fin << state.position[i].x << ' ' << state.position[i].y << ' ' << world.model().radius[i]
+          << ' ' << state.velocity[i].x << ' ' << state.velocity[i].y << ' '
+          << state.angular_velocity[i] << '\n';
+    }
+  }
   return 0;
 }
