@@ -9,7 +9,8 @@ writes REPORT_DIR/index.html: self-contained (PNG embedded as base64), the paper
 quicksand's, the parameters (REPORT_DIR/parameters.json if present) and links to the raw tables.
 
 Fig. 1 (sample snapshots) is taken from REPORT_DIR/fig1a.png and fig1b.png when another step
-drew them; without them it is skipped with a note. Runs with Debian's python3-matplotlib and
+drew them; without them it is skipped with a note. Any REPORT_DIR/penetration*.png (snapshots of
+runs, drawn elsewhere) are embedded in a section of their own. Runs with Debian's python3-matplotlib and
 python3-numpy (docs/decisions/0007-plotting-with-matplotlib.md); `python3` first on PATH may be a
 different interpreter without them.
 """
@@ -225,7 +226,8 @@ def figure3(rep):
         fit = d.get(key)
         if not fit:
             continue
-        lo = min(0.0, fit["vertex_velocity"])
+        # From the vertex when it lies a little left of v = 0; a far vertex (a ~ 0) is not drawn to.
+        lo = max(min(0.0, fit["vertex_velocity"]), -0.5 * vmax)
         v = np.linspace(lo, 1.05 * vmax, 200)
         ax.plot(
             v, parabola_curve(fit, v), color=color, lw=1.2,
@@ -524,6 +526,14 @@ def write_index(rep):
         )
     for note in rep.notes:
         parts.append("<p><em>%s</em></p>" % html.escape(note))
+    snapshots = sorted(n for n in os.listdir(rep.folder) if n.startswith("penetration") and n.endswith(".png"))
+    if snapshots:
+        parts.append("<h2>Penetration snapshots</h2>")
+        for name in snapshots:
+            parts.append(
+                '<figure><img alt="%s" src="%s"><figcaption>%s</figcaption></figure>'
+                % (html.escape(name), embed_png(os.path.join(rep.folder, name)), html.escape(name))
+            )
     parts.append("<h2>Parameters</h2>")
     params_path = os.path.join(rep.folder, "parameters.json")
     if os.path.exists(params_path):

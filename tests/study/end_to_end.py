@@ -75,7 +75,7 @@ def write_snapshots(report):
     import numpy as np
 
     os.makedirs(report, exist_ok=True)
-    for name in ("fig1a.png", "fig1b.png"):
+    for name in ("fig1a.png", "fig1b.png", "penetration_example.png"):
         plt.imsave(os.path.join(report, name), np.linspace(0, 1, 64 * 64).reshape(64, 64))
 
 
@@ -111,7 +111,7 @@ def main():
             check(os.path.exists(path) and os.path.getsize(path) > 1000, "report has " + fig + ext, failures)
     with open(os.path.join(report, "index.html")) as f:
         page = f.read()
-    check(page.count("data:image/png;base64,") >= 5, "index.html embeds the figures", failures)
+    check(page.count("data:image/png;base64,") >= 6, "index.html embeds the figures and snapshots", failures)
     check("grains.count" in page, "index.html lists parameters.json", failures)
     check("0.428 – 0.451" in page, "index.html has the paper's numbers", failures)
 
