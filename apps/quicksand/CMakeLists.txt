@@ -7,9 +7,24 @@ add_library(quicksand_app
   resume_command.cpp
   run_command.cpp
   runner.cpp
+  prepare_command.cpp
+  prepare_spec.cpp
+  study_command.cpp
+  study_spec.cpp
 )
-target_include_directories(quicksand_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(quicksand_app PUBLIC qs_io)
+target_include_directories(quicksand_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
+                                                ${CMAKE_CURRENT_BINARY_DIR})
+target_link_libraries(quicksand_app PUBLIC qs_io qs_study_runner qs_study)
+# scripts/plot_study.py is found in the source tree the binary was built from.
+target_compile_definitions(quicksand_app PRIVATE QS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# The presets of `quicksand reproduce`, embedded from examples/.
+file(READ ${PROJECT_SOURCE_DIR}/examples/study_quick.toml QS_PRESET_QUICK)
+file(READ ${PROJECT_SOURCE_DIR}/examples/study_paper.toml QS_PRESET_PAPER)
+configure_file(study_presets.h.in ${CMAKE_CURRENT_BINARY_DIR}/study_presets.h @ONLY)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS
+             ${PROJECT_SOURCE_DIR}/examples/study_quick.toml
+             ${PROJECT_SOURCE_DIR}/examples/study_paper.toml)
 
 add_executable(quicksand main.cpp)
 target_link_libraries(quicksand PRIVATE quicksand_app)

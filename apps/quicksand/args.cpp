@@ -62,6 +62,15 @@ Args parse_args(const std::vector<std::string>& args, const std::string& command
                          "'");
       }
       out.kill_after_step = static_cast<std::uint64_t>(*n);
+    } else if (arg == "--seeds" || arg == "--jobs") {
+      const std::optional<std::int64_t> n = qs::io::parse_int(value);
+      if (!n || *n < 1 || *n > 100000) {
+        throw InputError(who + ": " + arg + " expects an integer in [1, 100000], got '" + value +
+                         "'");
+      }
+      (arg == "--seeds" ? out.seeds : out.jobs) = static_cast<int>(*n);
+    } else if (arg == "--preset") {
+      out.preset = value;
     }
   }
   return out;

@@ -14,6 +14,9 @@ inline constexpr int exit_bad_input = 2;
 int run_command(const std::vector<std::string>& args);
 int resume_command(const std::vector<std::string>& args);
 int check_command(const std::vector<std::string>& args);
+int prepare_command(const std::vector<std::string>& args);
+int study_command(const std::vector<std::string>& args);
+int reproduce_command(const std::vector<std::string>& args);
 
 // Help texts.
 void print_main_help(std::FILE* to);

@@ -16,6 +16,9 @@ void print_main_help(std::FILE* to) {
       "  run SCENE.toml     run a scene into an output folder\n"
       "  resume DIR         continue an interrupted run from its last checkpoint\n"
       "  check SCENE.toml   read and check a scene without running it\n"
+      "  prepare PREP.toml  prepare a living-quicksand sample (deposit, settle, tune, remove)\n"
+      "  study STUDY.toml   run a study grid (samples x densities x forces) and its report\n"
+      "  reproduce          the paper's study from nothing to the report (--preset quick|paper)\n"
       "  help [COMMAND]     this text, or a command's options\n"
       "\n"
       "options:\n"
@@ -23,6 +26,7 @@ void print_main_help(std::FILE* to) {
       "  --version          version, git revision and build flags\n"
       "\n"
       "Try:  quicksand run examples/settling_pile.toml --out out/pile\n"
+      "      quicksand reproduce --out out/quick\n"
       "Scene keys and output formats: docs/scene-format.md\n",
       to);
 }
@@ -74,6 +78,50 @@ bool print_command_help(const std::string& command, std::FILE* to) {
         "\n"
         "Reads the scene, makes its discs and checks them (overlaps included), prints a\n"
         "summary and the resolved scene with every default filled in. Writes nothing.\n",
+        to);
+    return true;
+  }
+  if (command == "prepare") {
+    std::fputs(
+        "usage: quicksand prepare PREP.toml [--set KEY=VALUE ...] [--out DIR] [--seeds K]\n"
+        "                         [--jobs N] [--force] [--quiet]\n"
+        "\n"
+        "Prepares a sample as docs/preparation.md says: ballistic deposition, settling with\n"
+        "cohesion, the barely-stable cohesive force (1 % bracket), loose-end removal\n"
+        "([removal] mode none, to_target or all), and a stability check. Writes into DIR\n"
+        "(default runs/<file name>):\n"
+        "  sample.qsc    the sample (grains, bonds, F_c): input of every later experiment\n"
+        "  summary.json  volume_fraction, volume_fraction_before_removal, bond_number,\n"
+        "                cohesive_force, particles, removed, seed, timings\n"
+        "  fig1a.png     the maximal-density structure; fig1b.png after removal\n"
+        "\n"
+        "options:\n"
+        "  --set KEY=VALUE  override a key, e.g. --set deposition.grains=300\n"
+        "  --out DIR        output folder (must be new or empty, or use --force)\n"
+        "  --seeds K        prepare seeds seed .. seed+K-1 into DIR/seed_<s>/ and write\n"
+        "                   DIR/seeds.csv and seeds.json with the ranges of the maximal and\n"
+        "                   minimal volume fractions\n"
+        "  --jobs N         samples prepared at once with --seeds (default: all cores)\n"
+        "  --force          empty DIR first\n"
+        "  -q, --quiet      no messages\n"
+        "Example: quicksand prepare examples/prepare.toml --out runs/sample\n",
+        to);
+    return true;
+  }
+  if (command == "study" || command == "reproduce") {
+    std::fputs(
+        "usage: quicksand study STUDY.toml [--set KEY=VALUE ...] [--out DIR] [--jobs N] [-q]\n"
+        "       quicksand reproduce [--preset quick|paper] [--set ...] [--out DIR] [--jobs N]\n"
+        "       mpirun -np K quicksand study STUDY.toml --out DIR   (a build with QS_MPI=ON)\n"
+        "\n"
+        "Runs the grid of docs/study.md: each seed's sample is prepared once and reduced to\n"
+        "every density; every (density, seed, intruder position, force) is one penetration\n"
+        "run. Runs go in parallel on --jobs threads (default: all cores) and are shared\n"
+        "across MPI ranks. A killed study resumes where it stopped when started again with\n"
+        "the same DIR: finished runs are kept, a half-written one is redone. Then DIR gets\n"
+        "runs.csv, samples.csv and report/ (summary.json, figure tables, PNG and SVG\n"
+        "figures, index.html). reproduce runs an embedded preset: quick (the default,\n"
+        "under 30 minutes on two cores) or paper (examples/study_paper.toml).\n",
         to);
     return true;
   }

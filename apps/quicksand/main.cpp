@@ -27,7 +27,8 @@ int main(int argc, char** argv) {
         return exit_ok;
       }
       if (print_command_help(args.front(), stdout)) return exit_ok;
-      print_error("no command '" + args.front() + "' (expected run, resume or check)");
+      print_error("no command '" + args.front() +
+                  "' (expected run, resume, check, prepare, study or reproduce)");
       return exit_bad_input;
     }
     if (command == "--version" || command == "version") {
@@ -37,7 +38,11 @@ int main(int argc, char** argv) {
     if (command == "run") return run_command(args);
     if (command == "resume") return resume_command(args);
     if (command == "check") return check_command(args);
-    print_error("unknown command '" + command + "' (expected run, resume, check or --help)");
+    if (command == "prepare") return prepare_command(args);
+    if (command == "study") return study_command(args);
+    if (command == "reproduce") return reproduce_command(args);
+    print_error("unknown command '" + command +
+                "' (expected run, resume, check, prepare, study, reproduce or --help)");
     return exit_bad_input;
   } catch (const std::bad_alloc&) {
     print_error("out of memory");

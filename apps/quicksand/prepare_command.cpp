@@ -1,0 +1,248 @@
+// quicksand prepare PREP.toml [--set KEY=VALUE ...] [--out DIR] [--seeds K] [--jobs N] [--force]
+//                             [--quiet]
+// Prepares a living-quicksand sample (docs/preparation.md) and writes into DIR:
+//   sample.qsc    the sample, loadable by every later experiment (a checkpoint: grains, bonds, F_c)
+//   summary.json  volume fractions, Bond number, cohesive force, removed grains, seed, timings
+//   fig1a.png     the maximal-density structure (bonds coloured), fig1b.png after removal
+// With --seeds K it prepares K samples (seeds seed, seed+1, ...) into DIR/seed_<s>/ and writes
+// DIR/seeds.csv and DIR/seeds.json with the ranges of the maximal and minimal volume fractions.
+#include <algorithm>
+#include <atomic>
+#include <cstdio>
+#include <filesystem>
+#include <mutex>
+#include <thread>
+
+#include "args.h"
+#include "commands.h"
+#include "io/checkpoint.h"
+#include "io/error.h"
+#include "io/files.h"
+#include "io/image.h"
+#include "io/text.h"
+#include "prepare_spec.h"
+
+namespace quicksand {
+namespace fs = std::filesystem;
+
+namespace {
+
+struct SeedResult {
+  std::uint64_t seed = 0;
+  qs::prep::PrepareReport report;
+  double nu_max = 0.0;        // bulk, no removal
+  double nu_max_whole = 0.0;  // whole sample, no removal
+  double nu_min = 0.0;        // bulk, all loose ends removed
+  int removed_all = 0;
+  bool ok = false;
+  std::string error;
+};
+
+void append_field(std::string& j, const char* key, double v, bool last = false) {
+  j += "  \"";
+  j += key;
+  j += "\": ";
+  qs::io::append_number(j, v);
+  j += last ? "\n" : ",\n";
+}
+
+std::string summary_json(const PrepareSpec& spec, const SeedResult& r) {
+  const qs::prep::PrepareReport& rep = r.report;
+  std::string j = "{\n";
+  j += "  \"prep_file\": \"" + qs::io::json_escape(spec.file.string()) + "\",\n";
+  append_field(j, "seed", static_cast<double>(r.seed));
+  append_field(j, "particles", rep.final_particles);
+  append_field(j, "particles_deposited", rep.grains_deposited);
+  append_field(j, "removed", rep.removed);
+  append_field(j, "volume_fraction", rep.final.bulk);
+  append_field(j, "volume_fraction_whole", rep.final.whole);
+  append_field(j, "volume_fraction_before_removal", rep.settled.bulk);
+  append_field(j, "volume_fraction_before_removal_whole", rep.settled.whole);
+  append_field(j, "volume_fraction_minimal", r.nu_min);
+  append_field(j, "volume_fraction_deposit", rep.deposit.bulk);
+  append_field(j, "surface_height", rep.final.surface_height);
+  append_field(j, "bond_number", rep.bond_number);
+  append_field(j, "cohesive_force", rep.cohesion_force);
+  append_field(j, "settle_bond_number", spec.params.settle_bond_number);
+  append_field(j, "mean_grain_weight", rep.mean_grain_weight);
+  append_field(j, "stability_trials", static_cast<double>(rep.trials.size()));
+  append_field(j, "stable_after_removal", rep.stable_after_removal ? 1 : 0);
+  append_field(j, "check_max_displacement", rep.check.max_displacement);
+  append_field(j, "settled", rep.settle.settled ? 1 : 0);
+  append_field(j, "seconds_settle", rep.seconds_settle);
+  append_field(j, "seconds_tune", rep.seconds_tune);
+  append_field(j, "seconds_total", rep.seconds_total, true);
+  j += "}\n";
+  return j;
+}
+
+void write_sample(const fs::path& dir, const PrepareSpec& spec, const qs::World& world) {
+  qs::io::Checkpoint c = qs::io::capture_world(world);
+  c.scene_file = spec.file.string();
+  c.scene_text = spec.text;
+  c.overrides = spec.overrides;
+  qs::io::write_checkpoint(dir / "sample.qsc", c);
+}
+
+void write_picture(const fs::path& path, const qs::World& world,
+                   const std::array<double, 4>& view) {
+  qs::io::write_png(path, world, qs::io::ImageField::bonds, 900, view);
+}
+
+// Prepares one seed into `dir`. Throws on output errors.
+SeedResult prepare_one(const PrepareSpec& spec, std::uint64_t seed, const fs::path& dir) {
+  SeedResult r;
+  r.seed = seed;
+  qs::prep::PrepareParams p = spec.params;
+  p.deposition.seed = seed;
+  qs::World world = qs::prep::prepare_maximal(p, r.report);
+  r.nu_max = r.report.settled.bulk;
+  r.nu_max_whole = r.report.settled.whole;
+  fs::create_directories(dir);
+  const std::array<double, 4> view = qs::io::automatic_view(world);
+  write_picture(dir / "fig1a.png", world, view);
+  // The minimal density of this configuration, whatever the chosen removal.
+  qs::World minimal = world;
+  r.removed_all = qs::prep::remove_loose_ends_from(minimal, qs::prep::Removal::all, 0.0,
+                                                   qs::derive_seed(seed, 0x6c6f6f7365ULL));
+  r.nu_min = qs::prep::measure_volume_fraction(minimal).bulk;
+  qs::prep::finish_sample(world, p, r.report);
+  r.report.final_particles = static_cast<int>(world.model().disc_count());
+  write_picture(dir / "fig1b.png", p.removal == qs::prep::Removal::none ? minimal : world, view);
+  write_sample(dir, spec, world);
+  qs::io::write_file_atomic(dir / "summary.json", summary_json(spec, r));
+  r.ok = true;
+  return r;
+}
+
+void claim_folder(const fs::path& folder, bool force) {
+  std::error_code ec;
+  if (!fs::exists(folder, ec)) return;
+  if (!fs::is_directory(folder, ec)) {
+    throw qs::io::InputError("--out " + folder.string() + ": exists and is not a folder");
+  }
+  if (fs::is_empty(folder, ec)) return;
+  if (!force) {
+    throw qs::io::InputError("output folder " + folder.string() +
+                             " is not empty (add --force to replace it, or choose --out)");
+  }
+  for (const fs::directory_entry& entry : fs::directory_iterator(folder))
+    fs::remove_all(entry.path());
+}
+
+void print_result(const SeedResult& r, bool quiet) {
+  if (quiet) return;
+  const auto& rep = r.report;
+  std::fprintf(stderr,
+               "prepare: seed %llu: %d grains, volume fraction %.4f (max %.4f, min %.4f), "
+               "Bo = %.1f, removed %d, stable %s, %.0f s\n",
+               static_cast<unsigned long long>(r.seed), rep.final_particles, rep.final.bulk,
+               r.nu_max, r.nu_min, rep.bond_number, rep.removed,
+               rep.stable_after_removal ? "yes" : "NO", rep.seconds_total);
+}
+
+std::string seeds_report(const std::vector<SeedResult>& results, std::string& csv) {
+  csv =
+      "seed,volume_fraction_max,volume_fraction_min,volume_fraction,bond_number,particles,"
+      "removed,stable\n";
+  double max_lo = 1, max_hi = 0, min_lo = 1, min_hi = 0;
+  for (const SeedResult& r : results) {
+    csv += std::to_string(r.seed) + ",";
+    qs::io::append_number(csv, r.nu_max);
+    csv += ",";
+    qs::io::append_number(csv, r.nu_min);
+    csv += ",";
+    qs::io::append_number(csv, r.report.final.bulk);
+    csv += ",";
+    qs::io::append_number(csv, r.report.bond_number);
+    csv += "," + std::to_string(r.report.final_particles) + "," + std::to_string(r.report.removed) +
+           "," + (r.report.stable_after_removal ? "1" : "0") + "\n";
+    max_lo = std::min(max_lo, r.nu_max);
+    max_hi = std::max(max_hi, r.nu_max);
+    min_lo = std::min(min_lo, r.nu_min);
+    min_hi = std::max(min_hi, r.nu_min);
+  }
+  std::string j = "{\n";
+  append_field(j, "samples", static_cast<double>(results.size()));
+  append_field(j, "volume_fraction_max_low", max_lo);
+  append_field(j, "volume_fraction_max_high", max_hi);
+  append_field(j, "volume_fraction_min_low", min_lo);
+  append_field(j, "volume_fraction_min_high", min_hi, true);
+  j += "}\n";
+  return j;
+}
+
+}  // namespace
+
+int prepare_command(const std::vector<std::string>& arguments) {
+  PrepareSpec spec;
+  Args args;
+  fs::path out;
+  try {
+    args = parse_args(arguments, "prepare",
+                      {"--set", "--out", "--force", "--quiet", "--seeds", "--jobs"});
+    if (args.help) {
+      print_command_help("prepare", stdout);
+      return exit_ok;
+    }
+    if (args.positional.size() != 1) {
+      throw qs::io::InputError(
+          "quicksand prepare: expected one preparation file (usage: quicksand prepare PREP.toml "
+          "[--set KEY=VALUE ...] [--out DIR] [--seeds K]; see quicksand prepare --help)");
+    }
+    spec = load_prepare_spec(args.positional[0], args.sets);
+    out = args.out ? fs::path(*args.out) : fs::path("runs") / spec.file.stem();
+    claim_folder(out, args.force);
+  } catch (const qs::io::InputError& e) {
+    print_error(e.what());
+    return exit_bad_input;
+  }
+
+  const std::uint64_t first = spec.params.deposition.seed;
+  const int count = args.seeds.value_or(1);
+  if (count == 1 && !args.seeds) {
+    const SeedResult r = prepare_one(spec, first, out);
+    print_result(r, args.quiet);
+    if (!args.quiet) std::fprintf(stderr, "prepare: wrote %s\n", out.c_str());
+    return r.report.stable_after_removal ? exit_ok : exit_failure;
+  }
+
+  std::vector<SeedResult> results(static_cast<std::size_t>(count));
+  const int jobs = std::max(1, std::min(count, args.jobs.value_or(static_cast<int>(std::max(
+                                                   1u, std::thread::hardware_concurrency())))));
+  std::atomic<int> next{0};
+  std::mutex print_mutex;
+  std::vector<std::thread> workers;
+  for (int w = 0; w < jobs; ++w) {
+    workers.emplace_back([&] {
+      for (int k = next++; k < count; k = next++) {
+        const std::uint64_t seed = first + static_cast<std::uint64_t>(k);
+        try {
+          results[k] = prepare_one(spec, seed, out / ("seed_" + std::to_string(seed)));
+        } catch (const std::exception& e) {
+          results[k].seed = seed;
+          results[k].error = e.what();
+        }
+        const std::lock_guard<std::mutex> lock(print_mutex);
+        if (!results[k].ok) {
+          print_error("seed " + std::to_string(seed) + ": " + results[k].error);
+        } else {
+          print_result(results[k], args.quiet);
+        }
+      }
+    });
+  }
+  for (std::thread& t : workers)
+    t.join();
+  for (const SeedResult& r : results) {
+    if (!r.ok) return exit_failure;
+  }
+  std::string csv;
+  const std::string json = seeds_report(results, csv);
+  qs::io::write_file_atomic(out / "seeds.csv", csv);
+  qs::io::write_file_atomic(out / "seeds.json", json);
+  if (!args.quiet) std::fprintf(stderr, "prepare: wrote %s\n%s", out.c_str(), json.c_str());
+  return exit_ok;
+}
+
+}  // namespace quicksand

@@ -1,0 +1,183 @@
+// quicksand study STUDY.toml [--set KEY=VALUE ...] [--out DIR] [--jobs N] [--quiet]
+// quicksand reproduce [--preset quick|paper] [--out DIR] [--jobs N] [--quiet]
+//
+// Runs the study grid (docs/study.md): samples, then penetration runs, on --jobs threads (default:
+// all cores) and, under mpirun, across ranks; resumes where a killed study stopped; then analyses
+// (report/summary.json and figure tables) and draws the figures and report/index.html.
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <thread>
+
+#include "args.h"
+#include "commands.h"
+#include "io/error.h"
+#include "io/files.h"
+#include "io/text.h"
+#include "progress.h"
+#include "study/report.h"
+#include "study/runs_table.h"
+#include "study_presets.h"
+#include "study_spec.h"
+
+namespace quicksand {
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string format_duration(double seconds) {
+  char buffer[32];
+  if (seconds < 90) {
+    std::snprintf(buffer, sizeof buffer, "%.0f s", seconds);
+  } else if (seconds < 5400) {
+    std::snprintf(buffer, sizeof buffer, "%.0f min", seconds / 60);
+  } else {
+    std::snprintf(buffer, sizeof buffer, "%.1f h", seconds / 3600);
+  }
+  return buffer;
+}
+
+std::string parameters_json(const qs::study::StudySpec& spec, int jobs, int ranks) {
+  const auto& p = spec.prepare;
+  std::string j = "{\n";
+  auto add = [&](const char* k, double v) {
+    j += std::string("  \"") + k + "\": " + qs::io::format_number(v) + ",\n";
+  };
+  add("grains", p.deposition.grains);
+  add("width", p.deposition.width);
+  add("radius_min", p.deposition.radius_min);
+  add("radius_max", p.deposition.radius_max);
+  add("friction", p.friction);
+  add("rolling_friction", p.rolling_friction);
+  add("cohesion_range", p.cohesion_range);
+  add("settle_bond_number", p.settle_bond_number);
+  add("dt", p.dt);
+  add("tolerance", p.tolerance);
+  add("velocity_tolerance", p.velocity_tolerance);
+  add("seeds", spec.seeds);
+  add("first_seed", static_cast<double>(p.deposition.seed));
+  add("forces", static_cast<double>(spec.forces.size()));
+  add("intruder_positions", static_cast<double>(spec.intruder_x.size()));
+  add("intruder_radius_factor", spec.penetration.intruder.radius_factor);
+  add("intruder_density_factor", spec.penetration.intruder.density_factor);
+  add("force_includes_weight", spec.penetration.force_includes_weight ? 1 : 0);
+  add("jobs", jobs);
+  add("ranks", ranks);
+  j += "  \"study_file\": \"" + qs::io::json_escape(spec.source_name) + "\"\n}\n";
+  return j;
+}
+
+// The analysis and the report, on rank 0 after every run.
+int write_study_report(const fs::path& out, const qs::study::StudySpec& spec, int jobs, int ranks,
+                       bool quiet) {
+  const fs::path report = out / "report";
+  fs::create_directories(report);
+  qs::io::write_file_atomic(report / "parameters.json", parameters_json(spec, jobs, ranks));
+  const std::vector<qs::study::RunRecord> runs = qs::study::read_runs_csv(out / "runs.csv");
+  const std::vector<qs::study::SampleRecord> samples =
+      qs::study::read_samples_csv(out / "samples.csv");
+  qs::study::ReportOptions options;
+  const qs::study::StudyReport r =
+      qs::study::analyze_study(runs, std::span<const qs::study::SampleRecord>(samples), options);
+  qs::study::write_report(r, report);
+  // Figures and index.html: matplotlib from Debian, by /usr/bin/python3 (docs/decisions/0007).
+  const fs::path script = fs::path(QS_SOURCE_DIR) / "scripts" / "plot_study.py";
+  const std::string command = "/usr/bin/python3 '" + script.string() + "' '" + report.string() +
+                              "'" + (quiet ? " >/dev/null" : "");
+  if (std::system(command.c_str()) != 0) {
+    print_error("the figures could not be drawn (" + command + ")");
+    return exit_failure;
+  }
+  if (!quiet) std::fprintf(stderr, "study: report in %s\n", (report / "index.html").c_str());
+  return exit_ok;
+}
+
+int execute_study(const qs::study::StudySpec& spec, const fs::path& out, int jobs, bool quiet) {
+  qs::study::Ranks ranks(nullptr, nullptr);
+  qs::study::StudyOptions options;
+  options.jobs = jobs;
+  options.ranks = &ranks;
+  const bool talk = !quiet && ranks.rank() == 0;
+  if (talk) {
+    std::fprintf(
+        stderr, "study: %d seeds x %zu densities x %zu positions x %zu forces, %d jobs%s\n",
+        spec.seeds, spec.densities.size(), spec.intruder_x.size(), spec.forces.size(), jobs,
+        ranks.size() > 1 ? (", " + std::to_string(ranks.size()) + " ranks").c_str() : "");
+    options.progress = [](const std::string& phase, const qs::study::SweepProgress& p) {
+      std::fprintf(stderr, "study: %s %d/%d done%s\n", phase.c_str(), p.done, p.total,
+                   p.done < p.total && p.eta_seconds > 0
+                       ? (", ETA " + format_duration(p.eta_seconds)).c_str()
+                       : "");
+    };
+  }
+  fs::create_directories(out);
+  const qs::study::StudyOutcome outcome = qs::study::run_study(spec, out, options);
+  for (const std::string& f : outcome.failures)
+    print_error(f);
+  if (!outcome.failures.empty()) return exit_failure;
+  if (ranks.rank() != 0) return exit_ok;
+  if (talk && outcome.runs_found_complete > 0) {
+    std::fprintf(stderr, "study: resumed: %d of %d runs were already complete\n",
+                 outcome.runs_found_complete, outcome.runs);
+  }
+  return write_study_report(out, spec, jobs, ranks.size(), quiet);
+}
+
+int default_jobs() {
+  return static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+}
+
+}  // namespace
+
+int study_command(const std::vector<std::string>& arguments) {
+  qs::study::StudySpec spec;
+  Args args;
+  try {
+    args = parse_args(arguments, "study", {"--set", "--out", "--jobs", "--quiet"});
+    if (args.help) {
+      print_command_help("study", stdout);
+      return exit_ok;
+    }
+    if (args.positional.size() != 1) {
+      throw qs::io::InputError(
+          "quicksand study: expected one study file (usage: quicksand study STUDY.toml "
+          "[--set KEY=VALUE ...] [--out DIR] [--jobs N]; see quicksand study --help)");
+    }
+    spec = load_study_spec(args.positional[0], args.sets);
+  } catch (const qs::io::InputError& e) {
+    print_error(e.what());
+    return exit_bad_input;
+  }
+  const fs::path out =
+      args.out ? fs::path(*args.out) : fs::path("runs") / fs::path(args.positional[0]).stem();
+  return execute_study(spec, out, args.jobs.value_or(default_jobs()), args.quiet);
+}
+
+int reproduce_command(const std::vector<std::string>& arguments) {
+  qs::study::StudySpec spec;
+  Args args;
+  std::string preset = "quick";
+  try {
+    args = parse_args(arguments, "reproduce", {"--preset", "--set", "--out", "--jobs", "--quiet"});
+    if (args.help) {
+      print_command_help("reproduce", stdout);
+      return exit_ok;
+    }
+    if (!args.positional.empty()) {
+      throw qs::io::InputError("quicksand reproduce: takes no file (use --preset quick|paper)");
+    }
+    if (args.preset) preset = *args.preset;
+    const char* text = study_preset(preset);
+    if (text == nullptr) {
+      throw qs::io::InputError("--preset: expected 'quick' or 'paper', got '" + preset + "'");
+    }
+    spec = parse_study_spec(text, "preset:" + preset, args.sets);
+  } catch (const qs::io::InputError& e) {
+    print_error(e.what());
+    return exit_bad_input;
+  }
+  const fs::path out = args.out ? fs::path(*args.out) : fs::path("out") / ("reproduce_" + preset);
+  return execute_study(spec, out, args.jobs.value_or(default_jobs()), args.quiet);
+}
+
+}  // namespace quicksand

@@ -1,0 +1,116 @@
+#include "study_spec.h"
+
+#include <algorithm>
+#include <cstdio>
+
+#include "io/error.h"
+#include "io/scene.h"
+#include "prepare_spec.h"
+
+namespace quicksand {
+
+using qs::io::Range;
+using qs::io::TableReader;
+
+namespace {
+
+std::vector<double> read_number_list(TableReader& r, const char* key, const Range& range,
+                                     std::vector<double> fallback) {
+  const toml::node* node = r.find(key);
+  if (node == nullptr) return fallback;
+  const toml::array* array = node->as_array();
+  if (array == nullptr || array->empty()) r.fail(key, "expected a non-empty array of numbers");
+  std::vector<double> out;
+  for (const toml::node& item : *array) {
+    const std::optional<double> v = item.value<double>();
+    if (!v || !range.contains(*v)) {
+      r.fail(key, "expected every entry to be " + range.describe());
+    }
+    out.push_back(*v);
+  }
+  return out;
+}
+
+std::vector<qs::study::DensitySpec> read_densities(TableReader& r) {
+  std::vector<qs::study::DensitySpec> out;
+  const toml::node* node = r.find("densities");
+  if (node == nullptr) {
+    out.push_back({"max", qs::prep::Removal::none, 0.0});
+    return out;
+  }
+  const toml::array* array = node->as_array();
+  if (array == nullptr || array->empty()) {
+    r.fail("densities", "expected a non-empty array of \"max\", \"min\" or volume fractions");
+  }
+  for (const toml::node& item : *array) {
+    qs::study::DensitySpec d;
+    if (const auto s = item.value<std::string>()) {
+      if (*s == "max") {
+        d = {"max", qs::prep::Removal::none, 0.0};
+      } else if (*s == "min") {
+        d = {"min", qs::prep::Removal::all, 0.0};
+      } else {
+        r.fail("densities", "expected \"max\", \"min\" or a number in (0, 1), got \"" + *s + "\"");
+      }
+    } else if (const auto v = item.value<double>(); v && *v > 0.0 && *v < 1.0) {
+      char label[32];
+      std::snprintf(label, sizeof label, "%.3f", *v);
+      d = {label, qs::prep::Removal::to_target, *v};
+    } else {
+      r.fail("densities", "expected \"max\", \"min\" or a number in (0, 1)");
+    }
+    for (const auto& other : out) {
+      if (other.label == d.label) r.fail("densities", "lists '" + d.label + "' twice");
+    }
+    out.push_back(d);
+  }
+  return out;
+}
+
+}  // namespace
+
+qs::study::StudySpec parse_study_spec(const std::string& text, const std::filesystem::path& file,
+                                      const std::vector<std::string>& overrides) {
+  qs::study::StudySpec spec;
+  spec.source_name = file.string();
+  spec.source_text = text;
+  spec.overrides = overrides;
+  const toml::table root = parse_document(text, file, overrides);
+  toml::table resolved;
+  TableReader top(root, "", file.string(), resolved);
+  read_preparation_tables(top, spec.prepare);
+
+  TableReader grid = top.table("study");
+  spec.seeds = static_cast<int>(grid.integer("seeds", 3, 1, 100000));
+  spec.densities = read_densities(grid);
+  spec.forces = read_number_list(grid, "forces", Range::positive(),
+                                 {0.2, 0.3, 0.4, 0.5, 0.6, 0.8, 1.0, 1.5, 2.0, 3.0});
+  spec.intruder_x = read_number_list(grid, "intruder_x", {0.0, 1.0, false, true}, {0.5});
+  grid.finish();
+
+  TableReader pen = top.table("penetration");
+  qs::experiments::PenetrationParams& p = spec.penetration;
+  p.force_includes_weight = pen.boolean("force_includes_weight", p.force_includes_weight);
+  p.intruder.radius_factor =
+      pen.number("intruder_radius_factor", p.intruder.radius_factor, Range::positive());
+  p.intruder.density_factor =
+      pen.number("intruder_density_factor", p.intruder.density_factor, Range::positive());
+  p.rest_speed = pen.number("rest_speed", p.rest_speed, Range::positive());
+  p.rest_time = pen.number("rest_time", p.rest_time, Range::positive());
+  p.max_time = pen.number("max_time", p.max_time, Range::positive());
+  p.record_interval = pen.number("record_interval", p.record_interval, Range::positive());
+  p.fluid_viscosity = pen.number("fluid_viscosity", p.fluid_viscosity, Range::non_negative());
+  p.time_step.dt_max = pen.number("dt_max", p.time_step.dt_max, Range::positive());
+  p.time_step.step_fraction =
+      pen.number("step_fraction", p.time_step.step_fraction, Range::positive());
+  pen.finish();
+  top.finish();
+  return spec;
+}
+
+qs::study::StudySpec load_study_spec(const std::filesystem::path& file,
+                                     const std::vector<std::string>& overrides) {
+  return parse_study_spec(qs::io::read_text_file(file), file, overrides);
+}
+
+}  // namespace quicksand
