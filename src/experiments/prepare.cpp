@@ -63,9 +63,14 @@ World make_deposit_world(const PrepareParams& p, const std::vector<DiscDef>& dis
 }
 
 TrialRecord test_stability(const World& sample, double fc, double time,
-                           double avalanche_displacement) {
+                           double avalanche_displacement, int max_sweeps) {
+  const auto start = Clock::now();
   World trial = sample;
   trial.set_cohesion_force(fc);
+  if (max_sweeps > 0) {
+    SolverSettings& s = trial.mutable_def().solver;
+    s.max_sweeps = std::max(s.min_sweeps, max_sweeps);
+  }
   RelaxParams rp;
   rp.max_time = time;
   rp.window = std::min(1.0, time);
@@ -78,6 +83,10 @@ TrialRecord test_stability(const World& sample, double fc, double time,
   rec.bonds_broken = r.bonds_broken;
   rec.max_displacement = r.max_displacement;
   rec.stable = !r.avalanche && r.bonds_broken == 0;
+  rec.time = r.time;
+  rec.mean_sweeps = r.mean_sweeps;
+  rec.steps_capped = r.steps_capped;
+  rec.seconds = seconds_since(start);
   return rec;
 }
 
@@ -137,7 +146,8 @@ World prepare_maximal(const PrepareParams& p, PrepareReport& report, const Progr
     double f_lo = 0.0;
     const double floor = 1e-4 * f_hi;
     for (double f = 0.5 * f_hi; f >= floor; f *= 0.5) {
-      const TrialRecord rec = test_stability(world, f, p.test_time, p.avalanche_displacement);
+      const TrialRecord rec =
+          test_stability(world, f, p.test_time, p.avalanche_displacement, p.trial_max_sweeps);
       report.trials.push_back(rec);
       if (!rec.stable) {
         f_lo = f;
@@ -147,7 +157,8 @@ World prepare_maximal(const PrepareParams& p, PrepareReport& report, const Progr
     }
     while (f_lo > 0.0 && f_hi - f_lo > p.bracket * f_hi) {
       const double f = 0.5 * (f_lo + f_hi);
-      const TrialRecord rec = test_stability(world, f, p.test_time, p.avalanche_displacement);
+      const TrialRecord rec =
+          test_stability(world, f, p.test_time, p.avalanche_displacement, p.trial_max_sweeps);
       report.trials.push_back(rec);
       (rec.stable ? f_hi : f_lo) = f;
       say("tune", std::min(1.0, p.bracket * f_hi / (f_hi - f_lo)));
@@ -173,8 +184,8 @@ void finish_sample(World& world, const PrepareParams& p, PrepareReport& report,
   }
   report.final = measure_volume_fraction(world);
   report.final_particles = static_cast<int>(world.model().disc_count());
-  const TrialRecord check =
-      test_stability(world, report.cohesion_force, p.check_time, p.avalanche_displacement);
+  const TrialRecord check = test_stability(world, report.cohesion_force, p.check_time,
+                                           p.avalanche_displacement, p.trial_max_sweeps);
   report.stable_after_removal = check.stable;
   report.check.bonds_broken = check.bonds_broken;
   report.check.max_displacement = check.max_displacement;

@@ -47,7 +47,11 @@ struct PrepareParams {
   bool tune_cohesion = true;             // search the barely-stable F_c
   double test_time = 25.0;               // relaxation of one trial (time)
   double avalanche_displacement = 0.05;  // a trial is unstable past this displacement (length)
-  double bracket = 0.01;                 // relative width of the final F_c bracket
+  // Sweep cap of a trial: a structure at rest converges in a few sweeps from its warm start; one
+  // that moves would take thousands per step under the velocity criterion, and only has to be
+  // seen moving.
+  int trial_max_sweeps = 1000;
+  double bracket = 0.01;  // relative width of the final F_c bracket
   Removal removal = Removal::none;
   double target_volume_fraction = 0.0;  // bulk fraction for Removal::to_target
   double check_time = 25.0;             // stability check after removal (time)
@@ -58,6 +62,10 @@ struct TrialRecord {
   bool stable = false;
   long bonds_broken = 0;
   double max_displacement = 0.0;
+  double time = 0.0;  // relaxed (time); shorter than the test time when it failed early
+  double mean_sweeps = 0.0;
+  long steps_capped = 0;
+  double seconds = 0.0;
 };
 
 struct PrepareReport {
@@ -107,6 +115,6 @@ VolumeFraction measure_volume_fraction(const World& world);
 // Stability trial: relaxes a copy of `sample` at cohesive force fc with bonds only on the bonded
 // contacts; unstable when a bond breaks or a disc moves more than avalanche_displacement.
 TrialRecord test_stability(const World& sample, double fc, double time,
-                           double avalanche_displacement);
+                           double avalanche_displacement, int max_sweeps = 0);
 
 }  // namespace qs::prep
