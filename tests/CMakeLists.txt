@@ -21,9 +21,11 @@ add_test(NAME qs_experiments_tests COMMAND qs_experiments_tests)
 add_executable(qs_living_quicksand_tests
   experiments/bonds_test.cpp
   experiments/analysis_test.cpp
+  experiments/penetration_test.cpp
 )
 target_link_libraries(qs_living_quicksand_tests PRIVATE qs_experiments GTest::gtest_main)
-gtest_discover_tests(qs_living_quicksand_tests DISCOVERY_TIMEOUT 60)
+# One process: the smoke tests share a small prepared sample and one deep penetration.
+add_test(NAME qs_living_quicksand_tests COMMAND qs_living_quicksand_tests)
 
 add_subdirectory(io)
 add_subdirectory(apps)

@@ -25,7 +25,7 @@ struct PlateauParams {
   double min_fraction = 0.3;      // the run spans at least this fraction of the moving phase
   int min_bins = 5;               // ... and at least this many bins
   double min_speed = 0.0;         // |v_mean| must exceed this (length / time)
-  double rest_fraction = 0.02;    // the moving phase ends once |y - y_end| stays below this x |D|
+  double rest_fraction = 0.05;    // the moving phase ends once |y - y_end| stays below this x |D|
 };
 
 struct Plateau {

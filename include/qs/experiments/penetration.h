@@ -1,0 +1,136 @@
+// Intruder penetration and pull-out in a living-quicksand sample (docs/experiments.md sections 2
+// and 3; [QS11]; MODEL.md sections 4 and 5). The sample is a World in CohesionMode::bonded, as
+// prep::prepare_sample returns it.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "qs/experiments/analysis.h"
+#include "qs/experiments/living.h"
+#include "qs/world.h"
+
+namespace qs::experiments {
+
+// The intruder: a disc with no bonds (can_bond = false), free to translate and rotate.
+struct IntruderParams {
+  double radius_factor = 5.0;   // R_I / <r>; 2.5 for grains of mean radius 0.5 [MODEL.md 4]
+  double density_factor = 1.0;  // rho_I / <rho>: the grain material
+  double x_fraction = 0.5;      // x = x_min + x_fraction (x_max - x_min): mid-width
+};
+
+// Adds the intruder resting on the surface at x (touching the highest grain under it, or the
+// floor) and returns its index (the last disc).
+int add_intruder(World& world, const IntruderParams& params);
+
+struct PenetrationParams {
+  double force_over_cohesion = 1.0;  // F_d / F_c
+  // true: F_d is the total downward force, the intruder's buoyant weight included (MODEL.md 4
+  // reads the paper's run names that way): the push is F_d - W_I. false: push F_d plus weight.
+  bool force_includes_weight = true;
+  IntruderParams intruder;
+  TimeStepParams time_step;
+  // At rest (eq. E6): |v_I| < rest_speed sqrt(g_eff <r>) for rest_time sqrt(<r> / g_eff).
+  double rest_speed = 1e-3;
+  double rest_time = 10.0;
+  // On the floor: the intruder's lowest point within floor_margin <d> of the floor (less than
+  // one grain layer left under it).
+  double floor_margin = 1.0;
+  double max_time = 500.0;        // time cap
+  double record_interval = 0.01;  // time between samples of y(t), v(t)
+  double fluid_viscosity = 0.0;   // Stokes drag eta on every disc (section 5); 0 = off
+  PlateauParams plateau;
+};
+
+struct PenetrationSample {
+  double time = 0.0;
+  double y = 0.0;   // intruder centre height (length)
+  double vy = 0.0;  // its vertical velocity (length / time)
+  double depth_weight_fraction = 0.0;
+  long bonds_broken = 0;  // cumulative
+  double dt = 0.0;
+  int sweeps = 0;
+};
+
+enum class StopReason : std::uint8_t { at_rest = 0, reached_floor = 1, max_time = 2 };
+const char* to_string(StopReason reason);
+
+struct PenetrationResult {
+  // Summary (docs/experiments.md section 2.5).
+  double force_over_cohesion = 0.0;
+  double drive_force = 0.0;  // F_d (force)
+  double cohesion_force = 0.0;
+  double intruder_weight = 0.0;  // W_I, buoyant (force)
+  double intruder_radius = 0.0;
+  double depth_weight_fraction = 0.0;  // w / w_T at the end (eq. E1)
+  double depth = 0.0;                  // y_start - y_end (length)
+  double average_velocity = 0.0;       // plateau sinking speed, > 0 downwards (length / time)
+  double average_velocity_error = 0.0;
+  bool has_plateau = false;
+  Plateau plateau;
+  bool reached_floor = false;
+  StopReason stop = StopReason::max_time;
+  long bonds_broken = 0;
+  long bonds_formed = 0;
+  int bonds_initial = 0;
+  double volume_fraction = 0.0;        // bulk fraction of the sample (docs/preparation.md)
+  double volume_fraction_whole = 0.0;  // whole-height fraction
+  double time = 0.0;
+  long steps = 0;
+  long steps_capped = 0;
+  double mean_sweeps = 0.0;
+  double seconds = 0.0;  // wall clock
+  // Time series and sites.
+  std::vector<PenetrationSample> series;
+  std::vector<Vec2> broken_bond_sites;  // where broken bonds were (pair midpoint at the start)
+  double x_start = 0.0;
+  double y_start = 0.0;
+  // The world at the end (sample plus intruder), for pull-out and shear.
+  World world{WorldDef{}};
+  int intruder = -1;
+};
+
+PenetrationResult run_penetration(const World& sample, const PenetrationParams& params);
+
+// Pull-out with restored cohesion (docs/experiments.md section 3): release the push, bond every
+// closed contact (World::bond_closed_contacts), relax, then pull upwards with a force that
+// doubles every `doubling_time` from `start_over_weight` W_I until the intruder has risen by
+// `escape_distance` <d> from where it rested.
+struct PulloutParams {
+  double relax_time = 10.0;  // relaxation after the restore (time)
+  double start_over_weight = 1.0;
+  double doubling_time = 5.0;
+  double escape_distance = 1.0;            // in mean grain diameters
+  double max_force_over_cohesion = 100.0;  // give up beyond this pull
+  // "Completely restored" cohesion: also bond the intruder's closed contacts (the worst case;
+  // false keeps the penetration rule that intruder contacts never bond).
+  bool bond_intruder = true;
+  TimeStepParams time_step;
+  double record_interval = 0.05;
+};
+
+struct PulloutSample {
+  double time = 0.0;
+  double force = 0.0;  // upward pull (force)
+  double rise = 0.0;   // y - y_rest (length)
+};
+
+struct PulloutResult {
+  bool escaped = false;
+  double pull_force = 0.0;  // the upward pull at escape (force), the intruder's weight acting too
+  double pull_force_over_drive = 0.0;   // F_pull / F_d
+  double pull_force_over_weight = 0.0;  // F_pull / W_I
+  double pull_force_over_cohesion = 0.0;
+  int bonds_restored = 0;
+  long bonds_broken = 0;
+  double relax_displacement = 0.0;  // largest displacement during the relaxation
+  double time = 0.0;
+  long steps = 0;
+  double seconds = 0.0;
+  std::vector<PulloutSample> series;
+  World world{WorldDef{}};
+};
+
+PulloutResult run_pullout(const PenetrationResult& penetration, const PulloutParams& params);
+
+}  // namespace qs::experiments

@@ -1,0 +1,203 @@
+// Intruder penetration (docs/experiments.md section 2): a large unbondable disc placed on the
+// surface of a bonded sample and driven down by a constant force F_d [QS11; MODEL.md section 4].
+#include "qs/experiments/penetration.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <numbers>
+
+#include "qs/experiments/prepare.h"
+
+namespace qs::experiments {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+struct BondSite {
+  std::uint64_t key;
+  Vec2 site;
+};
+
+// Bonded pairs of the state with the midpoint of each pair (minimum image in x).
+std::vector<BondSite> bond_sites(const World& world) {
+  const Model& m = world.model();
+  const State& s = world.state();
+  const double width = m.def.periodic_x ? m.def.x_max - m.def.x_min : 0.0;
+  std::vector<BondSite> sites;
+  for (const ContactMemory& c : s.contacts) {
+    if (!c.bonded) continue;
+    Vec2 p = s.position[c.a];
+    if (!c.with_wall()) {
+      Vec2 d = s.position[c.b] - p;
+      if (width > 0.0) d.x -= width * std::round(d.x / width);
+      p += 0.5 * d;
+    }
+    sites.push_back({c.key(), p});
+  }
+  return sites;
+}
+
+// The initial bonds that are gone from `world` (contacts are sorted by key, and so are sites).
+std::vector<Vec2> broken_sites(const std::vector<BondSite>& initial, const World& world) {
+  std::vector<Vec2> broken;
+  const std::vector<ContactMemory>& now = world.state().contacts;
+  std::size_t k = 0;
+  for (const BondSite& b : initial) {
+    while (k < now.size() && now[k].key() < b.key)
+      ++k;
+    const bool kept = k < now.size() && now[k].key() == b.key && now[k].bonded;
+    if (!kept) broken.push_back(b.site);
+  }
+  return broken;
+}
+
+}  // namespace
+
+const char* to_string(StopReason reason) {
+  switch (reason) {
+    case StopReason::at_rest:
+      return "at_rest";
+    case StopReason::reached_floor:
+      return "reached_floor";
+    case StopReason::max_time:
+      return "max_time";
+  }
+  return "unknown";
+}
+
+int add_intruder(World& world, const IntruderParams& p) {
+  const GrainStats grains = grain_stats(world);
+  const Model& m = world.model();
+  const State& s = world.state();
+  const double radius = p.radius_factor * grains.mean_radius;
+  const double width = m.def.x_max - m.def.x_min;
+  const double x = m.def.x_min + p.x_fraction * width;
+  // Lowest height at which the disc touches nothing: above every grain within reach of x.
+  double y = floor_height(world) + radius;
+  for (std::size_t i = 0; i < m.disc_count(); ++i) {
+    double dx = s.position[i].x - x;
+    if (m.def.periodic_x) dx -= width * std::round(dx / width);
+    const double reach = radius + m.radius[i];
+    if (std::abs(dx) >= reach) continue;
+    y = std::max(y, s.position[i].y + std::sqrt(reach * reach - dx * dx));
+  }
+  DiscDef d;
+  d.position = {x, y};
+  d.radius = radius;
+  d.density = p.density_factor * grains.mean_density;
+  d.can_bond = false;
+  return world.add_disc(d);
+}
+
+PenetrationResult run_penetration(const World& sample, const PenetrationParams& p) {
+  const auto wall_start = Clock::now();
+  PenetrationResult r;
+  const prep::VolumeFraction vf = prep::measure_volume_fraction(sample);
+  r.volume_fraction = vf.bulk;
+  r.volume_fraction_whole = vf.whole;
+  const GrainStats grains = grain_stats(sample);
+
+  WorldDef def = sample.model().def;
+  def.fluid_viscosity = p.fluid_viscosity;
+  World world =
+      p.fluid_viscosity != sample.model().def.fluid_viscosity ? rebuild_world(sample, def) : sample;
+  const std::vector<BondSite> initial = bond_sites(world);
+  r.bonds_initial = static_cast<int>(initial.size());
+  const int intruder = add_intruder(world, p.intruder);
+  const auto k = static_cast<std::size_t>(intruder);
+  const Model& model = world.model();
+  const double g = length(model.def.gravity);
+  r.intruder = intruder;
+  r.intruder_radius = model.radius[k];
+  r.intruder_weight = model.mass[k] * g * model.gravity_scale[k];
+  r.cohesion_force = model.def.material.cohesion_force;
+  r.force_over_cohesion = p.force_over_cohesion;
+  r.drive_force = p.force_over_cohesion * r.cohesion_force;
+  const double push = p.force_includes_weight ? r.drive_force - r.intruder_weight : r.drive_force;
+  r.x_start = world.state().position[k].x;
+  r.y_start = world.state().position[k].y;
+
+  // Units of eq. (E6): <r> and g_eff of the grains.
+  const double g_eff = g * grains.mean_gravity_scale;
+  const double rest_speed = p.rest_speed * std::sqrt(g_eff * grains.mean_radius);
+  const double rest_time = p.rest_time * std::sqrt(grains.mean_radius / g_eff);
+  const double floor_level =
+      floor_height(world) + r.intruder_radius + p.floor_margin * 2.0 * grains.mean_radius;
+  const std::vector<double> weights = disc_weights(world);
+
+  auto record = [&](const StepStats* st) {
+    const State& s = world.state();
+    PenetrationSample x;
+    x.time = s.time;
+    x.y = s.position[k].y;
+    x.vy = s.velocity[k].y;
+    x.depth_weight_fraction = depth_weight_fraction(s.position, weights, x.y, intruder);
+    x.bonds_broken = r.bonds_broken;
+    x.dt = model.def.solver.dt;
+    x.sweeps = st ? st->sweeps : 0;
+    r.series.push_back(x);
+  };
+  const double base_tolerance = sample.model().def.solver.velocity_tolerance;
+  const double t0 = world.state().time;
+  record(nullptr);
+  double next_record = t0 + p.record_interval;
+  double rest_since = t0;
+  double sweeps = 0.0;
+  while (true) {
+    world.mutable_state().force[k] = {0.0, -push};
+    set_time_step(world,
+                  choose_time_step(world, p.time_step, std::abs(push) / model.mass[k], intruder),
+                  base_tolerance);
+    world.step();
+    const StepStats& st = world.last_stats();
+    ++r.steps;
+    sweeps += st.sweeps;
+    r.steps_capped += st.hit_cap ? 1 : 0;
+    r.bonds_broken += st.bonds_broken;
+    r.bonds_formed += st.bonds_formed;
+    const State& s = world.state();
+    if (s.time >= next_record) {
+      record(&st);
+      next_record += p.record_interval;
+    }
+    if (length(s.velocity[k]) >= rest_speed) rest_since = s.time;
+    if (s.position[k].y <= floor_level) {
+      r.stop = StopReason::reached_floor;
+      break;
+    }
+    if (s.time - rest_since >= rest_time) {
+      r.stop = StopReason::at_rest;
+      break;
+    }
+    if (s.time - t0 >= p.max_time) {
+      r.stop = StopReason::max_time;
+      break;
+    }
+  }
+  if (r.series.back().time < world.state().time) record(&world.last_stats());
+  world.mutable_state().force[k] = {};
+  world.mutable_def().solver = sample.model().def.solver;
+
+  const State& s = world.state();
+  r.reached_floor = r.stop == StopReason::reached_floor;
+  r.depth_weight_fraction = depth_weight_fraction(s.position, weights, s.position[k].y, intruder);
+  r.depth = r.y_start - s.position[k].y;
+  std::vector<double> ts, ys;
+  for (const PenetrationSample& x : r.series) {
+    ts.push_back(x.time);
+    ys.push_back(x.y);
+  }
+  r.plateau = find_plateau(ts, ys, p.plateau);
+  r.has_plateau = r.plateau.found && r.plateau.velocity < 0.0;
+  r.average_velocity = r.has_plateau ? -r.plateau.velocity : 0.0;
+  r.average_velocity_error = r.has_plateau ? r.plateau.error : 0.0;
+  r.broken_bond_sites = broken_sites(initial, world);
+  r.time = s.time - t0;
+  r.mean_sweeps = r.steps > 0 ? sweeps / static_cast<double>(r.steps) : 0.0;
+  r.world = std::move(world);
+  r.seconds = std::chrono::duration<double>(Clock::now() - wall_start).count();
+  return r;
+}
+
+}  // namespace qs::experiments

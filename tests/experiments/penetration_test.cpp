@@ -1,0 +1,223 @@
+// Smoke tests of the living-quicksand experiments on a small sample (docs/experiments.md): the
+// intruder stays near the surface at small F_d / F_c and sinks to the floor at large F_d / F_c,
+// bonds break in a channel around its path, the pull-out force with restored cohesion exceeds
+// the drive, and the shear strength of the intact network exceeds that of the collapsed one,
+// which grows with the overburden. Plus the tools: time-step control, rebuild, drag scaling.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "qs/experiments/penetration.h"
+#include "qs/experiments/prepare.h"
+#include "qs/experiments/shear.h"
+
+namespace qs::experiments {
+namespace {
+
+// A small sample, prepared once: 200 grains in a periodic box 16 wide (about 20 high), settled
+// with cohesion on every contact at the preparation's default Bond number, then bonded. The
+// barely-stable search is skipped to keep the tests short (it takes tens of seconds even here).
+const World& small_sample() {
+  static const World sample = [] {
+    prep::PrepareParams p;
+    p.deposition.grains = 200;
+    p.deposition.width = 16.0;
+    p.deposition.seed = 3;
+    p.tune_cohesion = false;
+    p.collapse.max_time = 10.0;
+    p.settle.max_time = 10.0;
+    p.check_time = 1.0;
+    prep::PrepareReport report;
+    return prep::prepare_sample(p, report);
+  }();
+  return sample;
+}
+
+// Penetration settings for the tests: the default intruder (R_I = 5 <r>, a third of the box) and
+// a coarser step bound (v dt <= d_c instead of d_c / 5) to keep them short.
+PenetrationParams test_params(double force_over_cohesion) {
+  PenetrationParams p;
+  p.force_over_cohesion = force_over_cohesion;
+  p.time_step.step_fraction = 1.0;
+  p.rest_time = 2.0;
+  p.max_time = 40.0;
+  return p;
+}
+
+double periodic_dx(const World& w, double a, double b) {
+  const double width = w.model().def.x_max - w.model().def.x_min;
+  double dx = a - b;
+  dx -= width * std::round(dx / width);
+  return dx;
+}
+
+TEST(Tools, TimeStepKeepsTheFastestBondedDiscWithinAFifthOfTheRange) {
+  World w = small_sample();
+  TimeStepParams p;
+  EXPECT_DOUBLE_EQ(choose_time_step(w, p, 0.0), p.dt_max);  // at rest
+  // Give a bonded disc a speed of 10: (10 + a dt) dt = 0.2 d_c.
+  const ContactMemory* bonded = nullptr;
+  for (const ContactMemory& c : w.state().contacts) {
+    if (c.bonded) bonded = &c;
+  }
+  ASSERT_NE(bonded, nullptr);
+  w.mutable_state().velocity[bonded->a] = {10.0, 0.0};
+  const double dt = choose_time_step(w, p, 100.0);
+  const double reach = 0.2 * w.model().def.material.cohesion_range;
+  EXPECT_NEAR((10.0 + (100.0 + 1.0) * dt) * dt, reach, 1e-12 * reach);
+}
+
+TEST(Tools, RebuildKeepsTheStateAndFixesPrescribedDiscs) {
+  const World& s = small_sample();
+  std::vector<Motion> motion(s.model().motion);
+  motion[0] = Motion::prescribed;
+  WorldDef def = s.model().def;
+  def.fluid_viscosity = 0.1;
+  const World r = rebuild_world(s, def, motion);
+  EXPECT_EQ(r.model().motion[0], Motion::prescribed);
+  EXPECT_EQ(r.state().contacts, s.state().contacts);
+  EXPECT_EQ(r.state().position, s.state().position);
+  EXPECT_NEAR(r.model().drag[1], 6.0 * std::numbers::pi * 0.1 * s.model().radius[1], 1e-12);
+  EXPECT_EQ(count_bonds(r), count_bonds(s));
+}
+
+TEST(Tools, ScaledViscosityGivesTheFieldTerminalVelocity) {
+  // 50 um quartz in water: v_t = (2/9) 1650 9.81 (50e-6)^2 / 1e-3 = 8.99 mm/s, over
+  // sqrt(9.81 (1650 / 2650) 50e-6) = 17.5 mm/s.
+  const FluidScaling fluid;
+  EXPECT_NEAR(field_terminal_velocity(fluid), 0.5146, 1e-3);
+  // A lone disc of the sample's mean size falling in the scaled fluid reaches that speed.
+  const World& s = small_sample();
+  const GrainStats g = grain_stats(s);
+  WorldDef def;
+  def.gravity = s.model().def.gravity;
+  def.fluid_viscosity = scaled_viscosity(s, fluid);
+  def.solver.dt = 1e-3;
+  World w(def);
+  DiscDef d;
+  d.radius = g.mean_radius;
+  d.density = g.mean_density;
+  w.add_disc(d);
+  for (int k = 0; k < 20000; ++k)
+    w.step();
+  const double expected = field_terminal_velocity(fluid) * std::sqrt(g.gravity * g.mean_radius);
+  EXPECT_NEAR(-w.state().velocity[0].y, expected, 1e-6 * expected);
+}
+
+// Small force: F_d = 0.001 F_c, a quarter of the intruder's own weight (the rest is held up by
+// an upward push). The test sample is not tuned to the barely-stable F_c and is not fully at
+// rest (short settling), and it creeps under the intruder by rolling at its bonds: given tens of
+// time units, it sinks without breaking a bond. Within 5 time units it moves by less than a grain
+// radius, against more than half the sample height in 3 time units at large force (below).
+const PenetrationResult& shallow_run() {
+  static const PenetrationResult r = [] {
+    PenetrationParams p = test_params(0.001);
+    p.max_time = 5.0;
+    return run_penetration(small_sample(), p);
+  }();
+  return r;
+}
+
+TEST(Penetration, IntruderStaysNearTheSurfaceAtSmallForce) {
+  const PenetrationResult& r = shallow_run();
+  EXPECT_FALSE(r.reached_floor);
+  EXPECT_FALSE(r.has_plateau);
+  EXPECT_LT(r.depth, 0.5);  // half a grain diameter
+  EXPECT_LT(r.depth_weight_fraction, 0.05);
+  EXPECT_EQ(r.bonds_broken, 0);
+  EXPECT_GT(r.volume_fraction, 0.3);
+  EXPECT_LT(r.volume_fraction, 0.6);
+  ASSERT_GE(r.series.size(), 2u);
+  EXPECT_NEAR(r.intruder_radius, 5.0 * grain_stats(small_sample()).mean_radius, 1e-12);
+}
+
+// The large-force run is shared by the channel and pull-out tests.
+// The floor counts as reached with less than two grain layers under the intruder.
+const PenetrationResult& deep_run() {
+  static const PenetrationResult r = [] {
+    PenetrationParams p = test_params(3.0);
+    p.floor_margin = 2.0;
+    return run_penetration(small_sample(), p);
+  }();
+  return r;
+}
+
+TEST(Penetration, IntruderSinksToTheFloorAtLargeForce) {
+  const PenetrationResult& r = deep_run();
+  EXPECT_TRUE(r.reached_floor) << to_string(r.stop) << " depth " << r.depth;
+  EXPECT_LT(r.time, 3.0);
+  EXPECT_GT(r.depth_weight_fraction, 0.7);
+  EXPECT_GT(r.bonds_broken, 0);
+  EXPECT_EQ(r.bonds_formed, 0);  // tau_bond = infinity
+  EXPECT_EQ(static_cast<long>(r.broken_bond_sites.size()), r.bonds_broken);
+  // The trajectory goes down.
+  EXPECT_LT(r.series.back().y, r.series.front().y - 5.0);
+}
+
+TEST(Penetration, BondsBreakInAChannelAroundThePath) {
+  const PenetrationResult& r = deep_run();
+  ASSERT_GT(r.broken_bond_sites.size(), 5u);
+  const double half = 2.0 * r.intruder_radius + 2.0 * grain_stats(r.world, r.intruder).mean_radius;
+  int inside = 0;
+  for (const Vec2& s : r.broken_bond_sites)
+    inside += std::abs(periodic_dx(r.world, s.x, r.x_start)) <= half ? 1 : 0;
+  // The channel (half-width 2 R_I + <d>) is 2/3 of the box here; most breaks are in it, and far
+  // more than its share of the area would give.
+  const double fraction =
+      static_cast<double>(inside) / static_cast<double>(r.broken_bond_sites.size());
+  EXPECT_GT(fraction, 0.85) << inside << " of " << r.broken_bond_sites.size();
+}
+
+// Pulled out from where the small force left it, with every closed contact re-bonded (the
+// intruder's too, the default): the restored network holds far more than the drive (it yields
+// by rolling at its bonds rather than by breaking them, so the pull can stay below F_c).
+TEST(Pullout, WithRestoredCohesionNeedsMoreThanTheDrive) {
+  const PenetrationResult& pen = shallow_run();
+  PulloutParams p;
+  p.relax_time = 2.0;
+  p.start_over_weight = 5.0;
+  p.doubling_time = 1.0;
+  p.time_step.step_fraction = 1.0;
+  const PulloutResult r = run_pullout(pen, p);
+  EXPECT_TRUE(r.escaped);
+  EXPECT_GT(r.bonds_restored, 0);
+  EXPECT_GT(r.pull_force_over_drive, 1.0);
+  EXPECT_NEAR(r.pull_force_over_weight * pen.intruder_weight, r.pull_force, 1e-9 * r.pull_force);
+}
+
+TEST(Shear, IntactStrongerThanCollapsedWhichFollowsTheOverburden) {
+  ShearParams p;
+  p.depth_fractions = {0.3, 0.7};
+  p.start_over_weight = 0.1;
+  p.doubling_time = 1.0;
+  const ShearProfile intact = measure_shear_profile(small_sample(), p);
+  World collapsed = small_sample();
+  const CollapseResult c = collapse_sample(collapsed, 40.0);
+  EXPECT_GT(c.bonds_cleared, 0);
+  EXPECT_EQ(count_bonds(collapsed), 0);
+  EXPECT_LT(c.surface_after, c.surface_before);
+  const ShearProfile after = measure_shear_profile(collapsed, p);
+  ASSERT_EQ(intact.points.size(), 2u);
+  ASSERT_EQ(after.points.size(), 2u);
+  for (int k = 0; k < 2; ++k) {
+    EXPECT_TRUE(intact.points[k].failed);
+    EXPECT_TRUE(after.points[k].failed);
+    EXPECT_GT(intact.points[k].shear_strength, after.points[k].shear_strength) << k;
+  }
+  // Collapsed: strength grows with the normal stress, tau / sigma_v nearly the same at both.
+  const ShearPoint& a = after.points[0];
+  const ShearPoint& b = after.points[1];
+  EXPECT_GT(b.normal_stress, 1.5 * a.normal_stress);
+  EXPECT_GT(b.shear_strength, 1.3 * a.shear_strength);
+  const double ratio_a = a.shear_strength / a.normal_stress;
+  const double ratio_b = b.shear_strength / b.normal_stress;
+  EXPECT_GT(ratio_b, 0.5 * ratio_a) << ratio_a << " " << ratio_b;
+  EXPECT_LT(ratio_b, 2.0 * ratio_a) << ratio_a << " " << ratio_b;
+  // Intact: much stronger than the collapsed sample at the shallow level, where the network,
+  // not the overburden, carries the shear.
+  EXPECT_GT(intact.points[0].shear_strength, 2.0 * a.shear_strength);
+}
+
+}  // namespace
+}  // namespace qs::experiments
