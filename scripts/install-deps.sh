@@ -9,6 +9,7 @@ packages=(
   clang libclang-rt-14-dev clang-format
   libtomlplusplus-dev libcairo2-dev
   python3-matplotlib python3-numpy  # the study's figures, run by /usr/bin/python3 (decision 0007)
+  libopenmpi-dev openmpi-bin        # the optional MPI study runner (-DQS_MPI=ON), tested in CI
 )
 
 missing=()

@@ -69,6 +69,12 @@ Args parse_args(const std::vector<std::string>& args, const std::string& command
                          "'");
       }
       (arg == "--seeds" ? out.seeds : out.jobs) = static_cast<int>(*n);
+    } else if (arg == "--kill-after-tasks") {
+      const std::optional<std::int64_t> n = qs::io::parse_int(value);
+      if (!n || *n < 0 || *n > 1000000) {
+        throw InputError(who + ": --kill-after-tasks expects a count >= 0, got '" + value + "'");
+      }
+      out.kill_after_tasks = static_cast<int>(*n);
     } else if (arg == "--preset") {
       out.preset = value;
     }

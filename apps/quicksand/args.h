@@ -13,9 +13,10 @@ struct Args {
   std::vector<std::string> sets;  // --set KEY=VALUE, in order
   std::optional<std::string> out;
   std::optional<std::uint64_t> kill_after_step;
-  std::optional<int> seeds;           // prepare: number of seeds
-  std::optional<int> jobs;            // prepare, study: worker threads
-  std::optional<std::string> preset;  // reproduce
+  std::optional<int> kill_after_tasks;  // study, testing
+  std::optional<int> seeds;             // prepare: number of seeds
+  std::optional<int> jobs;              // prepare, study: worker threads
+  std::optional<std::string> preset;    // reproduce
   bool force = false;
   bool quiet = false;
   bool help = false;

@@ -92,10 +92,12 @@ int write_study_report(const fs::path& out, const qs::study::StudySpec& spec, in
   return exit_ok;
 }
 
-int execute_study(const qs::study::StudySpec& spec, const fs::path& out, int jobs, bool quiet) {
+int execute_study(const qs::study::StudySpec& spec, const fs::path& out, int jobs, bool quiet,
+                  int kill_after_tasks) {
   qs::study::Ranks ranks(nullptr, nullptr);
   qs::study::StudyOptions options;
   options.jobs = jobs;
+  options.kill_after_tasks = kill_after_tasks;
   options.ranks = &ranks;
   const bool talk = !quiet && ranks.rank() == 0;
   if (talk) {
@@ -133,7 +135,8 @@ int study_command(const std::vector<std::string>& arguments) {
   qs::study::StudySpec spec;
   Args args;
   try {
-    args = parse_args(arguments, "study", {"--set", "--out", "--jobs", "--quiet"});
+    args = parse_args(arguments, "study",
+                      {"--set", "--out", "--jobs", "--quiet", "--kill-after-tasks"});
     if (args.help) {
       print_command_help("study", stdout);
       return exit_ok;
@@ -150,7 +153,8 @@ int study_command(const std::vector<std::string>& arguments) {
   }
   const fs::path out =
       args.out ? fs::path(*args.out) : fs::path("runs") / fs::path(args.positional[0]).stem();
-  return execute_study(spec, out, args.jobs.value_or(default_jobs()), args.quiet);
+  return execute_study(spec, out, args.jobs.value_or(default_jobs()), args.quiet,
+                       args.kill_after_tasks.value_or(-1));
 }
 
 int reproduce_command(const std::vector<std::string>& arguments) {
@@ -177,7 +181,7 @@ int reproduce_command(const std::vector<std::string>& arguments) {
     return exit_bad_input;
   }
   const fs::path out = args.out ? fs::path(*args.out) : fs::path("out") / ("reproduce_" + preset);
-  return execute_study(spec, out, args.jobs.value_or(default_jobs()), args.quiet);
+  return execute_study(spec, out, args.jobs.value_or(default_jobs()), args.quiet, -1);
 }
 
 }  // namespace quicksand

@@ -1,5 +1,6 @@
 #include "qs/study/study.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -212,6 +213,7 @@ StudyOutcome run_study(const StudySpec& spec, const fs::path& out, const StudyOp
   sweep.jobs = options.jobs;
   sweep.rank = ranks ? ranks->rank() : 0;
   sweep.ranks = ranks ? ranks->size() : 1;
+  sweep.kill_after_tasks = options.kill_after_tasks;
   const std::uint64_t first = spec.prepare.deposition.seed;
 
   std::vector<Task> samples;
@@ -226,6 +228,8 @@ StudyOutcome run_study(const StudySpec& spec, const fs::path& out, const StudyOp
     sweep.progress = [&](const SweepProgress& p) { options.progress("samples", p); };
   }
   SweepOutcome s = run_tasks(samples, sweep);
+  if (sweep.kill_after_tasks >= 0)
+    sweep.kill_after_tasks = std::max(0, sweep.kill_after_tasks - s.ran);
   outcome.failures = s.failures;
   outcome.samples = static_cast<int>(samples.size());
   // A failed sample cannot feed its runs: stop every rank.

@@ -2,6 +2,7 @@
 
 #include <atomic>
 #include <chrono>
+#include <csignal>
 #include <fstream>
 #include <mutex>
 #include <thread>
@@ -72,6 +73,9 @@ SweepOutcome run_tasks(const std::vector<Task>& tasks, const SweepOptions& optio
       // Wall time per completed task already reflects the parallel workers.
       progress.eta_seconds = elapsed / outcome.ran * remaining;
       if (options.progress) options.progress(progress);
+      if (options.kill_after_tasks > 0 && outcome.ran >= options.kill_after_tasks) {
+        std::raise(SIGKILL);  // a hard kill, as an out-of-memory killer or a lost node would
+      }
     }
   };
   const int jobs = std::max(1, std::min<int>(options.jobs, static_cast<int>(todo.size())));

@@ -16,3 +16,11 @@ add_test(NAME study_report_end_to_end
     --plot ${PROJECT_SOURCE_DIR}/scripts/plot_study.py
     --work ${CMAKE_CURRENT_BINARY_DIR}/end_to_end)
 set_tests_properties(study_report_end_to_end PROPERTIES TIMEOUT 300)
+
+# A tiny study killed mid-way (SIGKILL) and resumed ends as an uninterrupted one (docs/study.md).
+# Long for a sanitizer build: labelled slow, which the ASan pass of .ci/run leaves out. .ci/run
+# runs the same script with an MPI build of quicksand under mpirun -np 2.
+add_test(NAME study_resume
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/study_resume_test.sh $<TARGET_FILE:quicksand>
+    ${CMAKE_CURRENT_SOURCE_DIR}/tiny_study.toml)
+set_tests_properties(study_resume PROPERTIES TIMEOUT 900 LABELS slow)

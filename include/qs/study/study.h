@@ -39,6 +39,7 @@ struct StudyOptions {
   const Ranks* ranks = nullptr;  // null: one process
   // Phase name ("samples" or "runs") and its progress.
   std::function<void(const std::string& phase, const SweepProgress&)> progress;
+  int kill_after_tasks = -1;  // testing: SIGKILL after this many tasks ran (samples and runs)
 };
 
 struct StudyOutcome {

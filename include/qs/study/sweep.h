@@ -28,6 +28,8 @@ struct SweepOptions {
   int rank = 0;  // this process takes the tasks i with i % ranks == rank
   int ranks = 1;
   std::function<void(const SweepProgress&)> progress;  // called after each task (serialised)
+  // Testing: the process kills itself (SIGKILL) once this many tasks completed in it (<= 0: never).
+  int kill_after_tasks = -1;
 };
 
 struct SweepOutcome {

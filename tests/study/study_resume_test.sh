@@ -1,0 +1,47 @@
+#!/usr/bin/env bash
+# A study killed mid-way and resumed ends exactly as an uninterrupted one: same runs.csv, same
+# time series, no run lost or counted twice. With a second argument (an MPI build of quicksand),
+# the same study under `mpirun -np 2` gives the same results too.
+# usage: study_resume_test.sh QUICKSAND STUDY.toml [MPI_QUICKSAND]
+set -euo pipefail
+qs=$1
+study=$2
+mpi_qs=${3:-}
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+
+"$qs" study "$study" --out "$work/whole" --jobs 2 -q
+
+# Killed (SIGKILL) after two tasks: the sample and one run.
+set +e
+"$qs" study "$study" --out "$work/killed" --jobs 1 -q --kill-after-tasks 2
+status=$?
+set -e
+if [ "$status" -ne 137 ]; then echo "FAIL: expected the kill (exit 137), got $status"; exit 1; fi
+if [ -e "$work/killed/runs.csv" ]; then echo "FAIL: a killed study wrote runs.csv"; exit 1; fi
+done_before=$(find "$work/killed/runs" -name COMPLETE | wc -l)
+if [ "$done_before" -ne 1 ]; then echo "FAIL: expected 1 complete run, found $done_before"; exit 1; fi
+
+"$qs" study "$study" --out "$work/killed" --jobs 2 2>"$work/resume.log"
+grep -q "resumed: 1 of 4 runs were already complete" "$work/resume.log" || {
+  echo "FAIL: resume did not report the finished run"; cat "$work/resume.log"; exit 1; }
+
+cmp "$work/whole/runs.csv" "$work/killed/runs.csv"
+rows=$(($(wc -l <"$work/whole/runs.csv") - 1))
+if [ "$rows" -ne 4 ]; then echo "FAIL: expected 4 runs, got $rows"; exit 1; fi
+for f in $(cd "$work/whole" && find runs -name series.csv | sort); do
+  cmp "$work/whole/$f" "$work/killed/$f"
+done
+test -s "$work/killed/report/summary.json"
+test -s "$work/killed/report/index.html"
+
+if [ -n "$mpi_qs" ]; then
+  export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
+  mpirun -np 2 --oversubscribe "$mpi_qs" study "$study" --out "$work/mpi" --jobs 1 -q
+  cmp "$work/whole/runs.csv" "$work/mpi/runs.csv"
+  for f in $(cd "$work/whole" && find runs -name series.csv | sort); do
+    cmp "$work/whole/$f" "$work/mpi/$f"
+  done
+  echo "MPI: 2 ranks give the same runs"
+fi
+echo "study resume: killed after 2 tasks, resumed, identical to the uninterrupted study"
