@@ -26,7 +26,7 @@ struct PrepareParams {
   double friction = 0.3;               // mu
   double rolling_friction = 0.1;       // mu_r (times r_red)
   double cohesion_range = 0.005;       // d_c (length): 0.01 <r>
-  double settle_bond_number = 3000.0;  // F_c / (m g_eff) while settling: sets the density
+  double settle_bond_number = 2500.0;  // F_c / (m g_eff) while settling: sets the density
   double dt = 0.002;                   // time step (time)
   double tolerance = 1e-4;             // eq. (14)
   double velocity_tolerance = 1e-5;    // eq. (14b) (length / time)

@@ -16,8 +16,8 @@ namespace qs::prep {
 // Grains dropped one at a time at uniform random x, falling vertically, sticking at first
 // contact with the deposit or the floor (MODEL.md section 3 (a)). Periodic in x over [0, width).
 struct DepositionParams {
-  int grains = 1500;
-  double width = 60.0;      // length; periodic
+  int grains = 600;
+  double width = 24.0;      // length; periodic
   double radius_min = 0.4;  // radii uniform in [radius_min, radius_max]
   double radius_max = 0.6;
   double density = 1.0;  // mass / area
