@@ -1,11 +1,12 @@
 #!/usr/bin/env bash
-# The main job: installs what is missing, builds, and runs an example scene through `quicksand run`
-# (a 400-disc pile settling in a box, about 5 s). Extra arguments go to `quicksand` instead
-# (default: `run examples/settling_pile.toml --out out/settling_pile --force`).
+# The main job: installs what is missing, builds, and reproduces the paper's study with the quick
+# preset (`quicksand reproduce`: samples, penetration runs on all cores, fits, figures and the
+# report out/reproduce_quick/report/index.html; under 30 minutes on two cores). Run again after
+# an interruption: it resumes. Extra arguments go to `quicksand` instead.
 set -euo pipefail
 root=$(cd "$(dirname "$0")" && pwd)
 "$root/scripts/build.sh" >/dev/null
 if [ $# -eq 0 ]; then
-  set -- run "$root/examples/settling_pile.toml" --out "$root/out/settling_pile" --force
+  set -- reproduce --preset quick --out "$root/out/reproduce_quick"
 fi
 exec "$root/build/quicksand" "$@"
