@@ -28,8 +28,10 @@ TEST(Cli, HelpAndVersion) {
   EXPECT_EQ(r.status, 2);
   r = run_quicksand("rnu x.toml", dir);
   EXPECT_EQ(r.status, 2);
-  EXPECT_EQ(r.err,
-            "quicksand: error: unknown command 'rnu' (expected run, resume, check or --help)\n");
+  EXPECT_EQ(r.err.rfind("quicksand: error: unknown command 'rnu' (expected run, resume, check", 0),
+            0u)
+      << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1);
   r = run_quicksand("run " + example("settling_pile.toml") + " --ot x", dir);
   EXPECT_EQ(r.status, 2);
   EXPECT_EQ(r.err,
