@@ -3,7 +3,7 @@
 // time series and profiles go to CSV files under out=DIR.
 //
 // usage: qs_living_quicksand TASK [key=value ...]
-//   TASK: penetrate  (forces=F1,F2,...; drag=0|1 adds the same runs with Stokes drag)
+//   TASK: penetrate  (forces=F1,F2,...; drag=1 adds the same runs with Stokes drag, 2: only)
 //         pullout    (force=F: penetrate at F, then pull out with restored cohesion)
 //         shear      (depths=f1,f2,...: shear profile of the intact and the collapsed sample)
 //   keys: grains=600 width=24 seed=1 radius=5 (R_I / <r>) out=runs/living step=0.2
@@ -132,7 +132,9 @@ void print_penetration(const PenetrationResult& r, bool drag) {
 }
 
 int run_penetrate(const Options& o, const World& sample) {
-  std::vector<bool> drags = {false};
+  // drag=0: without drag; 1: without and with; 2: with only.
+  std::vector<bool> drags;
+  if (o.num("drag") != 2.0) drags.push_back(false);
   if (o.num("drag") != 0.0) drags.push_back(true);
   const double eta = scaled_viscosity(sample, FluidScaling{.grain_radius = o.num("drag_radius")});
   std::printf("Stokes drag: field terminal velocity %.3f sqrt(g r), eta_sim = %.4g\n",
