@@ -82,7 +82,8 @@ std::string sample_summary(std::uint64_t seed, const prep::PrepareReport& r, dou
   j.add("volume_fraction_minimal", nu_min);
   j.add("bond_number", r.bond_number);
   j.add("cohesive_force", r.cohesion_force);
-  j.add("stable_after_removal", r.stable_after_removal);
+  // The maximal sample of a seed is checked as the "max" density, in its own folder.
+  if (label != "maximal") j.add("stable_after_removal", r.stable_after_removal);
   j.add("seconds_total", r.seconds_total);
   return j.done();
 }
@@ -103,7 +104,7 @@ void prepare_seed_task(const StudySpec& spec, std::uint64_t seed, const fs::path
   const double nu_min = prep::measure_volume_fraction(minimal).bulk;
   io::write_png(folder / "fig1b.png", minimal, io::ImageField::bonds, 900, view);
   write_world(folder / "sample.qsc", maximal, spec);
-  io::write_file_atomic(folder / "summary.json", sample_summary(seed, report, nu_min, "max"));
+  io::write_file_atomic(folder / "summary.json", sample_summary(seed, report, nu_min, "maximal"));
 
   std::string rows;
   for (const DensitySpec& d : spec.densities) {
