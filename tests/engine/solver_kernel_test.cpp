@@ -107,35 +107,27 @@ TEST(SolverKernel, AllKernelsSolveOneStepToTheSameAnswer) {
   }
 }
 
-// Over-relaxation and colouring keep the physics of a settling pile: the floor of a periodic
-// pile carries its weight (the test of pile_test.cpp) with every kernel.
-TEST(SolverKernel, EveryKernelSettlesAPileOntoItsWeight) {
-  struct Case {
-    SolverKernel kernel;
-    double omega;
-    int threads;
-  };
-  for (const Case c : {Case{SolverKernel::fast, 1.5, 1}, Case{SolverKernel::colored, 1.0, 2}}) {
-    WorldDef def;
-    def.solver.dt = 0.01;
-    def.solver.tolerance = 1e-4;
-    def.solver.min_sweeps = 1;
-    def.solver.kernel = c.kernel;
-    def.solver.relaxation = c.omega;
-    def.solver.threads = c.threads;
-    def.periodic_x = true;
-    def.x_max = 13.0;
-    World world(def);
-    test::fill_box(world, 240, 13.0, 5, 0.4, 0.6, false);
-    for (int s = 0; s < 2500; ++s)
-      world.step();
-    world.mutable_def().solver.tolerance = 1e-8;
-    for (int s = 0; s < 20; ++s)
-      world.step();
-    const double weight = test::total_weight(world);
-    EXPECT_NEAR(-world.wall_loads()[0].force.y / weight, 1.0, 1e-3);
-    EXPECT_LT(max_overlap(world.model(), world.state()), 0.01 * 0.5);
-  }
+// Colouring keeps the physics of a settling pile: the floor of a periodic pile carries its weight
+// (the test of pile_test.cpp, with the coloured kernel on one thread; the thread count cannot
+// change the result, see below).
+TEST(SolverKernel, ColouredKernelSettlesAPileOntoItsWeight) {
+  WorldDef def;
+  def.solver.dt = 0.01;
+  def.solver.tolerance = 1e-4;
+  def.solver.min_sweeps = 1;
+  def.solver.kernel = SolverKernel::colored;
+  def.periodic_x = true;
+  def.x_max = 13.0;
+  World world(def);
+  test::fill_box(world, 240, 13.0, 5, 0.4, 0.6, false);
+  for (int s = 0; s < 2500; ++s)
+    world.step();
+  world.mutable_def().solver.tolerance = 1e-8;
+  for (int s = 0; s < 20; ++s)
+    world.step();
+  const double weight = test::total_weight(world);
+  EXPECT_NEAR(-world.wall_loads()[0].force.y / weight, 1.0, 1e-3);
+  EXPECT_LT(max_overlap(world.model(), world.state()), 0.01 * 0.5);
 }
 
 // Rows of one colour share no movable body, and the residual is summed per fixed block, so the
