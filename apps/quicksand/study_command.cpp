@@ -80,6 +80,12 @@ int write_study_report(const fs::path& out, const qs::study::StudySpec& spec, in
   const qs::study::StudyReport r =
       qs::study::analyze_study(runs, std::span<const qs::study::SampleRecord>(samples), options);
   qs::study::write_report(r, report);
+  // Fig. 1: the first seed's maximal structure and the same with every loose end removed.
+  const fs::path first = qs::study::sample_folder(out, spec.prepare.deposition.seed);
+  for (const char* name : {"fig1a.png", "fig1b.png"}) {
+    std::error_code ec;
+    fs::copy_file(first / name, report / name, fs::copy_options::overwrite_existing, ec);
+  }
   // Figures and index.html: matplotlib from Debian, by /usr/bin/python3 (docs/decisions/0007).
   const fs::path script = fs::path(QS_SOURCE_DIR) / "scripts" / "plot_study.py";
   const std::string command = "/usr/bin/python3 '" + script.string() + "' '" + report.string() +
