@@ -14,13 +14,13 @@
 #include "qs/experiments/prepare.h"
 
 int main(int argc, char** argv) {
-  std::map<std::string, double> kv = {{"grains", 600}, {"width", 24},   {"bo", 3000},
-                                      {"mu_r", 0.1},   {"mu", 0.3},     {"rmin", 0.4},
-                                      {"rmax", 0.6},   {"dc", 0.005},   {"seeds", 1},
-                                      {"seed0", 1},    {"tune", 1}};
+  std::map<std::string, double> kv = {{"grains", 600}, {"width", 24}, {"bo", 3000},  {"mu_r", 0.1},
+                                      {"mu", 0.3},     {"rmin", 0.4}, {"rmax", 0.6}, {"dc", 0.005},
+                                      {"seeds", 1},    {"seed0", 1},  {"tune", 1}};
   for (int i = 1; i < argc; ++i) {
     const char* eq = std::strchr(argv[i], static_cast<int>('='));
-    if (eq == nullptr || kv.find(std::string(argv[i], static_cast<std::size_t>(eq - argv[i]))) == kv.end()) {
+    if (eq == nullptr ||
+        kv.find(std::string(argv[i], static_cast<std::size_t>(eq - argv[i]))) == kv.end()) {
       std::fprintf(stderr, "qs_prepare_scan: expected key=value with a known key, got '%s'\n",
                    argv[i]);
       return 2;

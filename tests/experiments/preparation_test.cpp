@@ -10,7 +10,9 @@
 namespace qs::prep {
 namespace {
 
-std::set<int> as_set(const std::vector<int>& v) { return {v.begin(), v.end()}; }
+std::set<int> as_set(const std::vector<int>& v) {
+  return {v.begin(), v.end()};
+}
 
 // A chain 0-1-2-3-4 with nothing else: the ends are loose, then the new ends, ... until one
 // isolated node is left (coordination 0, which is not a loose end).
