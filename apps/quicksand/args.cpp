@@ -82,4 +82,28 @@ Args parse_args(const std::vector<std::string>& args, const std::string& command
   return out;
 }
 
+void claim_output_folder(const std::filesystem::path& folder, bool force,
+                         const std::vector<std::string>& markers) {
+  namespace fs = std::filesystem;
+  using qs::io::InputError;
+  std::error_code ec;
+  if (!fs::exists(folder, ec)) return;
+  if (!fs::is_directory(folder, ec)) {
+    throw InputError("--out " + folder.string() + ": exists and is not a folder");
+  }
+  if (fs::is_empty(folder, ec)) return;
+  bool earlier_run = false;
+  for (const std::string& m : markers)
+    earlier_run = earlier_run || fs::exists(folder / m, ec);
+  if (!force || !earlier_run) {
+    throw InputError("output folder " + folder.string() + " is not empty (" +
+                     (earlier_run
+                          ? "it holds an earlier run: add --force to replace it, or choose --out"
+                          : "and holds no quicksand run: choose another --out") +
+                     ")");
+  }
+  for (const fs::directory_entry& entry : fs::directory_iterator(folder))
+    fs::remove_all(entry.path());
+}
+
 }  // namespace quicksand

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <cstdint>
+#include <filesystem>
 #include <optional>
 #include <string>
 #include <vector>
@@ -26,5 +27,10 @@ struct Args {
 // --help is always accepted). Throws qs::io::InputError with a one-line message.
 Args parse_args(const std::vector<std::string>& args, const std::string& command,
                 const std::vector<std::string>& allowed);
+
+// The output folder must be new, empty, or (with --force) an earlier output of the command,
+// recognised by one of the `markers` files; that folder is then emptied. Throws InputError.
+void claim_output_folder(const std::filesystem::path& folder, bool force,
+                         const std::vector<std::string>& markers);
 
 }  // namespace quicksand

@@ -97,12 +97,12 @@ bool print_command_help(const std::string& command, std::FILE* to) {
         "\n"
         "options:\n"
         "  --set KEY=VALUE  override a key, e.g. --set deposition.grains=300\n"
-        "  --out DIR        output folder (must be new or empty, or use --force)\n"
+        "  --out DIR        output folder (new or empty, or an earlier preparation with --force)\n"
         "  --seeds K        prepare seeds seed .. seed+K-1 into DIR/seed_<s>/ and write\n"
         "                   DIR/seeds.csv and seeds.json with the ranges of the maximal and\n"
         "                   minimal volume fractions\n"
         "  --jobs N         samples prepared at once with --seeds (default: all cores)\n"
-        "  --force          empty DIR first\n"
+        "  --force          replace an earlier preparation in DIR (one with a summary)\n"
         "  -q, --quiet      no messages\n"
         "Example: quicksand prepare examples/prepare.toml --out runs/sample\n",
         to);

@@ -115,21 +115,6 @@ SeedResult prepare_one(const PrepareSpec& spec, std::uint64_t seed, const fs::pa
   return r;
 }
 
-void claim_folder(const fs::path& folder, bool force) {
-  std::error_code ec;
-  if (!fs::exists(folder, ec)) return;
-  if (!fs::is_directory(folder, ec)) {
-    throw qs::io::InputError("--out " + folder.string() + ": exists and is not a folder");
-  }
-  if (fs::is_empty(folder, ec)) return;
-  if (!force) {
-    throw qs::io::InputError("output folder " + folder.string() +
-                             " is not empty (add --force to replace it, or choose --out)");
-  }
-  for (const fs::directory_entry& entry : fs::directory_iterator(folder))
-    fs::remove_all(entry.path());
-}
-
 void print_result(const SeedResult& r, bool quiet) {
   if (quiet) return;
   const auto& rep = r.report;
@@ -192,7 +177,7 @@ int prepare_command(const std::vector<std::string>& arguments) {
     }
     spec = load_prepare_spec(args.positional[0], args.sets);
     out = args.out ? fs::path(*args.out) : fs::path("runs") / spec.file.stem();
-    claim_folder(out, args.force);
+    claim_output_folder(out, args.force, {"summary.json", "seeds.json"});
   } catch (const qs::io::InputError& e) {
     print_error(e.what());
     return exit_bad_input;

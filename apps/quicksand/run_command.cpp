@@ -9,30 +9,6 @@
 namespace quicksand {
 namespace fs = std::filesystem;
 
-namespace {
-
-// The output folder must be new, empty, or (with --force) an earlier quicksand run.
-void claim_folder(const fs::path& folder, bool force) {
-  std::error_code ec;
-  if (!fs::exists(folder, ec)) return;
-  if (!fs::is_directory(folder, ec)) {
-    throw qs::io::InputError("--out " + folder.string() + ": exists and is not a folder");
-  }
-  if (fs::is_empty(folder, ec)) return;
-  const bool earlier_run = fs::exists(folder / "manifest.json", ec);
-  if (!force || !earlier_run) {
-    throw qs::io::InputError(
-        "output folder " + folder.string() + " is not empty (" +
-        (earlier_run ? "it holds an earlier run: add --force to replace it, or choose --out"
-                     : "and holds no quicksand run: choose another --out") +
-        ")");
-  }
-  for (const fs::directory_entry& entry : fs::directory_iterator(folder))
-    fs::remove_all(entry.path());
-}
-
-}  // namespace
-
 int run_command(const std::vector<std::string>& arguments) {
   std::optional<RunSetup> setup;
   RunOptions options;
@@ -51,7 +27,7 @@ int run_command(const std::vector<std::string>& arguments) {
     std::optional<fs::path> out;
     if (args.out) out = fs::path(*args.out);
     setup.emplace(prepare_run(args.positional[0], args.sets, out));
-    claim_folder(setup->folder, args.force);
+    claim_output_folder(setup->folder, args.force, {"manifest.json"});
     options.progress = detect_progress_mode(args.quiet);
     options.kill_after_step = args.kill_after_step;
     options.command_line.push_back("quicksand");
