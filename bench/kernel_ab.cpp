@@ -7,7 +7,8 @@
 //
 // usage: qs_kernel_ab FILE [--settle 15] [--steps 50] [--reps 5] [--dt 0.01] [--tol 1e-4]
 //                          [--settle-tol eps] VARIANT...
-// VARIANT is kernel[:omega[:threads]], e.g. reference fast fast:1.3 colored:1:2
+// VARIANT is kernel[:omega[:threads[:anderson depth[:sweeps per mixing]]]], e.g. reference fast:1.3
+// colored:1:2 colored:1:1:5
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -27,6 +28,8 @@ struct Variant {
   qs::SolverKernel kernel = qs::SolverKernel::fast;
   double omega = 1.0;
   int threads = 1;
+  int anderson = 0;
+  int every = 1;
   std::vector<double> seconds_per_step, sweeps_per_step, updates_per_second, floor, cpu_per_step;
 };
 
@@ -34,10 +37,12 @@ Variant parse_variant(const std::string& text) {
   Variant v;
   v.name = text;
   std::stringstream ss(text);
-  std::string kernel, omega, threads;
+  std::string kernel, omega, threads, anderson, every;
   std::getline(ss, kernel, ':');
   if (std::getline(ss, omega, ':')) v.omega = std::atof(omega.c_str());
   if (std::getline(ss, threads, ':')) v.threads = std::atoi(threads.c_str());
+  if (std::getline(ss, anderson, ':')) v.anderson = std::atoi(anderson.c_str());
+  if (std::getline(ss, every, ':')) v.every = std::atoi(every.c_str());
   if (kernel == "reference")
     v.kernel = qs::SolverKernel::reference;
   else if (kernel == "colored")
@@ -126,6 +131,8 @@ int main(int argc, char** argv) {
       w.mutable_def().solver.kernel = v.kernel;
       w.mutable_def().solver.relaxation = v.omega;
       w.mutable_def().solver.threads = v.threads;
+      w.mutable_def().solver.anderson = v.anderson;
+      w.mutable_def().solver.anderson_every = v.every;
       double solve = 0.0, sweeps = 0.0, updates = 0.0;
       const double c0 = cpu_seconds();
       for (int s = 0; s < steps; ++s) {

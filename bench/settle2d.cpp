@@ -3,7 +3,8 @@
 //
 // usage: qs_settle2d FILE [--T 30] [--dt 0.01] [--tol 1e-4] [--min-sweeps 1]
 //                         [--max-sweeps 10000] [--seed 1] [--kernel reference|fast|colored]
-//                         [--omega 1] [--threads 1] [--out DIR]
+//                         [--omega 1] [--vtol 0] [--anderson 0]
+//                         [--anderson-every 1] [--threads 1] [--out DIR]
 // Prints one `key value` line per metric (time per step, sweeps per step, contact updates per
 // second, max overlap over the mean radius, floor force over the weight, kinetic energy).
 #include <algorithm>
@@ -26,8 +27,8 @@ int main(int argc, char** argv) {
     return 2;
   }
   double total_time = 30.0, dt = 0.01, tol = 1e-4;
-  long min_sweeps = 1, max_sweeps = 10000, seed = 1, threads = 1;
-  double omega = 1.0;
+  long min_sweeps = 1, max_sweeps = 10000, seed = 1, threads = 1, anderson = 0, every = 1;
+  double omega = 1.0, vtol = 0.0;
   std::string kernel = "fast";
   std::string out_dir;  // --out DIR: final.txt (x y r vx vy w) and ke.txt (t KE), as the peers
   for (int i = 2; i + 1 < argc; i += 2) {
@@ -51,6 +52,12 @@ int main(int argc, char** argv) {
       out_dir = v;
     else if (key == "--omega")
       omega = std::atof(v);
+    else if (key == "--anderson")
+      anderson = std::atol(v);
+    else if (key == "--anderson-every")
+      every = std::atol(v);
+    else if (key == "--vtol")
+      vtol = std::atof(v);
     else if (key == "--threads")
       threads = std::atol(v);
     else {
@@ -67,6 +74,9 @@ int main(int argc, char** argv) {
   def.solver.max_sweeps = static_cast<int>(max_sweeps);
   def.solver.seed = static_cast<std::uint64_t>(seed);
   def.solver.relaxation = omega;
+  def.solver.velocity_tolerance = vtol;
+  def.solver.anderson = static_cast<int>(anderson);
+  def.solver.anderson_every = static_cast<int>(every);
   def.solver.threads = static_cast<int>(threads);
   if (kernel == "reference")
     def.solver.kernel = qs::SolverKernel::reference;

@@ -75,7 +75,8 @@ enum class SolverKernel : std::uint8_t {
   fast = 1,
   // Graph-coloured Gauss-Seidel: rows of one colour share no disc; each step the rows are
   // coloured greedily in a random order and each sweep visits the colours in a fresh random
-  // order. Runs on `threads` threads; bit-identical for any thread count.
+  // order. Runs on `threads` threads; bit-identical for any thread count. With `anderson` > 0
+  // the sweeps are Anderson-mixed (one colour order while mixing) on one thread.
   colored = 2,
 };
 
@@ -93,7 +94,11 @@ struct SolverSettings {
   // Over-relaxation factor omega of the projected Gauss-Seidel update (R <- proj(R - omega k U));
   // 1 is plain NSGS. The fixed point is the same for any omega in (0, 2). Not used by `reference`.
   double relaxation = 1.0;
-  int threads = 1;  // worker threads of the `colored` kernel, >= 1
+  int threads = 1;  // worker threads of the `colored` kernel, >= 1 (1 while anderson > 0)
+  // Anderson acceleration of the `colored` kernel's sweeps (docs/theory.md section 4.1): the
+  // number of earlier sweeps mixed, in [0, 8]; 0 is plain NSGS.
+  int anderson = 0;
+  int anderson_every = 1;  // sweeps between two mixings, >= 1
 };
 
 struct WorldDef {

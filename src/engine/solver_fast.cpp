@@ -16,6 +16,7 @@
 #include <atomic>
 #include <bit>
 #include <cmath>
+#include <limits>
 #include <thread>
 
 #include "solver.h"
@@ -318,8 +319,12 @@ struct ColouredRun {
 // sums in the same (block) order, so they stop together. A colour's rows share no movable body,
 // so splitting a colour between threads cannot change any number: the result is the same for
 // every thread count, and the residual is summed per fixed block, in block order.
+// One coloured sweep by worker `thread`: a fresh random colour order (unless `reorder` is
+// false), each colour's blocks split between the workers, one barrier per colour. Returns the
+// eq. (14) sums, added per fixed block in block order (the same for every thread count).
 template <bool kRolling, bool kCorrection>
-SolveResult run_coloured(const ColouredRun& run, int thread, Rng rng, Rng* rng_out) {
+SweepSums coloured_sweep(const ColouredRun& run, int thread, int sweep, bool reorder,
+                         std::vector<std::uint32_t>& colour_order, Rng& rng) {
   Workspace& ws = *run.ws;
   const SolverSettings& settings = *run.settings;
   const int colours = static_cast<int>(ws.begin.size()) - 1;
@@ -327,9 +332,8 @@ SolveResult run_coloured(const ColouredRun& run, int thread, Rng rng, Rng* rng_o
   FastRow* rows = ws.rows.data();
   RollingRow* roll = kRolling ? ws.rolling.data() : nullptr;
   FastBody* body = ws.bodies.data();
-  std::vector<std::uint32_t> colour_order(static_cast<std::size_t>(colours));
-  SolveResult result;
-  for (int sweep = 1; sweep <= settings.max_sweeps; ++sweep) {
+  if (reorder) {
+    colour_order.resize(static_cast<std::size_t>(colours));
     for (int c = 0; c < colours; ++c)
       colour_order[c] = static_cast<std::uint32_t>(c);
     // The overflow colour (rows without a free colour), if any, is not independent: keep it
@@ -337,34 +341,51 @@ SolveResult run_coloured(const ColouredRun& run, int thread, Rng rng, Rng* rng_o
     const bool overflow = colours > max_colours;
     shuffle(std::span<std::uint32_t>(colour_order.data(), colour_order.size() - (overflow ? 1 : 0)),
             rng);
-    SweepSums* sums = ws.block_sums.data() + (sweep % 2) * block_count;
-    for (const std::uint32_t c : colour_order) {
-      const std::uint32_t first_block = ws.blocks[c];
-      const std::uint32_t nb = ws.blocks[c + 1] - first_block;
-      const bool serial = c == max_colours;
-      const int workers = serial ? 1 : run.threads;
-      if (thread < workers) {
-        const std::uint32_t b0 = first_block + (nb * thread) / workers;
-        const std::uint32_t b1 = first_block + (nb * (thread + 1)) / workers;
-        for (std::uint32_t b = b0; b < b1; ++b) {
-          const std::uint32_t k0 = ws.begin[c] + (b - first_block) * rows_per_block;
-          const std::uint32_t k1 = std::min(k0 + rows_per_block, ws.begin[c + 1]);
-          SweepSums s;
-          for (std::uint32_t k = k0; k < k1; ++k) {
-            visit<kRolling, kCorrection>(rows[k], kRolling ? roll + k : nullptr, body, run.friction,
-                                         settings.relaxation, s);
-          }
-          sums[b] = s;
+  }
+  SweepSums* sums = ws.block_sums.data() + (sweep % 2) * block_count;
+  for (const std::uint32_t c : colour_order) {
+    const std::uint32_t first_block = ws.blocks[c];
+    const std::uint32_t nb = ws.blocks[c + 1] - first_block;
+    const bool serial = c == max_colours;
+    const int workers = serial ? 1 : run.threads;
+    if (thread < workers) {
+      const std::uint32_t b0 = first_block + (nb * thread) / workers;
+      const std::uint32_t b1 = first_block + (nb * (thread + 1)) / workers;
+      for (std::uint32_t b = b0; b < b1; ++b) {
+        const std::uint32_t k0 = ws.begin[c] + (b - first_block) * rows_per_block;
+        const std::uint32_t k1 = std::min(k0 + rows_per_block, ws.begin[c + 1]);
+        SweepSums s;
+        for (std::uint32_t k = k0; k < k1; ++k) {
+          visit<kRolling, kCorrection>(rows[k], kRolling ? roll + k : nullptr, body, run.friction,
+                                       settings.relaxation, s);
         }
+        sums[b] = s;
       }
-      if (run.threads > 1) run.barrier->arrive_and_wait();
     }
-    SweepSums total;
-    for (std::size_t b = 0; b < block_count; ++b) {
-      total.change += sums[b].change;
-      total.force += sums[b].force;
-      total.correction = std::max(total.correction, sums[b].correction);
-    }
+    if (run.threads > 1) run.barrier->arrive_and_wait();
+  }
+  SweepSums total;
+  for (std::size_t b = 0; b < block_count; ++b) {
+    total.change += sums[b].change;
+    total.force += sums[b].force;
+    total.correction = std::max(total.correction, sums[b].correction);
+  }
+  return total;
+}
+
+// The sweep loop of one worker. Every worker holds a copy of the generator and draws the same
+// colour orders, so they agree without talking; each decides convergence from the same block
+// sums in the same (block) order, so they stop together. A colour's rows share no movable body,
+// so splitting a colour between threads cannot change any number: the result is the same for
+// every thread count, and the residual is summed per fixed block, in block order.
+template <bool kRolling, bool kCorrection>
+SolveResult run_coloured(const ColouredRun& run, int thread, Rng rng, Rng* rng_out) {
+  const SolverSettings& settings = *run.settings;
+  std::vector<std::uint32_t> colour_order;
+  SolveResult result;
+  for (int sweep = 1; sweep <= settings.max_sweeps; ++sweep) {
+    const SweepSums total =
+        coloured_sweep<kRolling, kCorrection>(run, thread, sweep, true, colour_order, rng);
     if (converged(settings, sweep, total, result)) {
       if (rng_out != nullptr) *rng_out = rng;
       return result;
@@ -375,6 +396,279 @@ SolveResult run_coloured(const ColouredRun& run, int thread, Rng rng, Rng* rng_o
   return result;
 }
 
+// ---- Anderson acceleration of the coloured sweeps ---------------------------------------------
+// The fixed-point map G is one coloured sweep; the iterate x holds every row's forces (R_n, R_t
+// and, with rolling, M / (r_a + r_b), the weights of eq. 14). Type-II Anderson mixing [WN11]:
+//   x_{k+1} = G(x_k) - sum_i gamma_i dG_i,  gamma = argmin |f_k - sum_i gamma_i dF_i|_2,
+// with f = G(x) - x and dF, dG the differences of successive f and G(x); x_{k+1} is projected
+// row by row onto the admissible set (eqs. 9-11) and the body velocities are recomputed from it.
+// The solve ends, as without acceleration, on a sweep that meets eq. (14), and returns that
+// sweep's forces and velocities.
+
+constexpr int max_anderson_depth = 8;
+// Plain sweeps before the mixing starts: a step that converges within them (a structure at rest,
+// warm-started) is solved exactly as without acceleration.
+constexpr int anderson_start_sweeps = 10;
+// Sweeps without a 10 % gain on the best residual after which a solve stops mixing.
+constexpr int anderson_stall_sweeps = 50;
+
+// Anderson state of one solve. Per component i of the iterate: x (the current iterate), the last
+// f = G(x) - x and G(x); the difference columns are stored interleaved (column j of component i
+// at i * kDepth + j), so a pass over the components reads one stream.
+struct AndersonPoint {
+  double x = 0.0, f = 0.0, g = 0.0;
+};
+
+struct Anderson {
+  std::vector<AndersonPoint> point;
+  std::vector<double> df, dg;
+  double gram[max_anderson_depth * max_anderson_depth] = {};
+  double rhs[max_anderson_depth] = {};
+  double gamma[max_anderson_depth] = {};
+};
+
+Anderson& anderson_workspace() {
+  thread_local Anderson a;
+  return a;
+}
+
+// The forces of row k as the iterate's components (R_n, R_t[, M / (r_a + r_b)]).
+template <bool kRolling>
+inline void row_components(const Workspace& ws, std::size_t k, double* out) {
+  out[0] = ws.rows[k].rn;
+  out[1] = ws.rows[k].rt;
+  if constexpr (kRolling) out[2] = ws.rolling[k].m / (ws.rows[k].ra + ws.rows[k].rb);
+}
+
+// Pass 1, after a sweep: f = G(x) - x and, when `differences`, the new columns dF = f - f_prev,
+// dG = G(x) - G(x_prev) in slot `head`, their dot products with every column (dots[0..kDepth))
+// and dF_new . f (dots[kDepth]). Empty columns are zero, so their products are zero. x <- G(x).
+template <bool kRolling, int kDepth>
+void anderson_differences(const Workspace& ws, Anderson& a, int head, bool differences,
+                          double* dots) {
+  constexpr std::size_t width = kRolling ? 3 : 2;
+  const std::size_t n = ws.rows.size();
+  double acc[kDepth + 1] = {};
+  for (std::size_t k = 0; k < n; ++k) {
+    double g[3];
+    row_components<kRolling>(ws, k, g);
+    for (std::size_t c = 0; c < width; ++c) {
+      const std::size_t i = width * k + c;
+      AndersonPoint& p = a.point[i];
+      const double f = g[c] - p.x;
+      if (differences) {
+        double* dfi = a.df.data() + i * kDepth;
+        const double d = f - p.f;
+        dfi[head] = d;
+        a.dg[i * kDepth + static_cast<std::size_t>(head)] = g[c] - p.g;
+        for (int j = 0; j < kDepth; ++j)
+          acc[j] += d * dfi[j];
+        acc[kDepth] += d * f;
+      }
+      p = {g[c], f, g[c]};
+    }
+  }
+  std::copy(acc, acc + kDepth + 1, dots);
+}
+
+// Pass 2: x = G(x) - sum_j gamma_j dG_j (unused columns are zero), projected row by row onto
+// the bounds of eqs. (9)-(11); the bodies take the change of the forces.
+template <bool kRolling, int kDepth>
+void anderson_mix(Workspace& ws, Anderson& a, double friction) {
+  constexpr std::size_t width = kRolling ? 3 : 2;
+  const std::size_t n = ws.rows.size();
+  FastBody* body = ws.bodies.data();
+  for (std::size_t k = 0; k < n; ++k) {
+    double x[3];
+    for (std::size_t c = 0; c < width; ++c) {
+      const std::size_t i = width * k + c;
+      const double* dgi = a.dg.data() + i * kDepth;
+      double v = a.point[i].x;
+      for (int j = 0; j < kDepth; ++j)
+        v -= a.gamma[j] * dgi[j];
+      x[c] = v;
+    }
+    FastRow& r = ws.rows[k];
+    const double rn = std::max(x[0], -r.shift);
+    const double limit = friction * (rn + r.shift);
+    const double rt = std::clamp(x[1], -limit, limit);
+    const double dn = rn - r.rn;
+    const double dtf = rt - r.rt;
+    r.rn = rn;
+    r.rt = rt;
+    a.point[width * k].x = rn;
+    a.point[width * k + 1].x = rt;
+    double dm = 0.0;
+    if constexpr (kRolling) {
+      RollingRow& roll = ws.rolling[k];
+      const double arm = r.ra + r.rb;
+      const double rolling_limit = roll.arm * (rn + r.shift);
+      const double m = std::clamp(x[2] * arm, -rolling_limit, rolling_limit);
+      dm = m - roll.m;
+      roll.m = m;
+      a.point[width * k + 2].x = m / arm;
+    }
+    if (dn == 0.0 && dtf == 0.0 && dm == 0.0) continue;
+    const double px = dn * r.nx - dtf * r.ny;
+    const double py = dn * r.ny + dtf * r.nx;
+    FastBody& va = body[r.a];
+    FastBody& vb = body[r.b];
+    va.vx -= r.wa * px;
+    va.vy -= r.wa * py;
+    vb.vx += r.wb * px;
+    vb.vy += r.wb * py;
+    va.w += r.ia * (-r.ra * dtf - dm);
+    vb.w += r.ib * (-r.rb * dtf + dm);
+  }
+}
+
+// Solves the count x count normal equations (gram + shift) gamma = rhs of the mixing by Gaussian
+// elimination with partial pivoting; a relative Tikhonov shift of 1e-12 guards near-dependent
+// columns. False if singular.
+bool mixing_coefficients(Anderson& a, int count, int depth) {
+  const int m = count;
+  double A[max_anderson_depth][max_anderson_depth + 1];
+  double scale = 0.0;
+  for (int i = 0; i < m; ++i)
+    scale = std::max(scale, a.gram[i * depth + i]);
+  if (!(scale > 0.0)) return false;
+  for (int i = 0; i < m; ++i) {
+    for (int j = 0; j < m; ++j)
+      A[i][j] = a.gram[i * depth + j] + (i == j ? 1e-12 * scale : 0.0);
+    A[i][m] = a.rhs[i];
+  }
+  for (int c = 0; c < m; ++c) {
+    int p = c;
+    for (int i = c + 1; i < m; ++i)
+      if (std::abs(A[i][c]) > std::abs(A[p][c])) p = i;
+    if (A[p][c] == 0.0) return false;
+    for (int j = 0; j <= m; ++j)
+      std::swap(A[c][j], A[p][j]);
+    for (int i = c + 1; i < m; ++i) {
+      const double q = A[i][c] / A[c][c];
+      for (int j = c; j <= m; ++j)
+        A[i][j] -= q * A[c][j];
+    }
+  }
+  std::fill(a.gamma, a.gamma + max_anderson_depth, 0.0);
+  for (int i = m - 1; i >= 0; --i) {
+    double v = A[i][m];
+    for (int j = i + 1; j < m; ++j)
+      v -= A[i][j] * a.gamma[j];
+    a.gamma[i] = v / A[i][i];
+    if (!std::isfinite(a.gamma[i])) return false;
+  }
+  return true;
+}
+
+template <bool kRolling, bool kCorrection, int kDepth>
+SolveResult run_coloured_anderson(const ColouredRun& run, Rng& rng) {
+  Workspace& ws = *run.ws;
+  const SolverSettings& settings = *run.settings;
+  constexpr std::size_t width = kRolling ? 3 : 2;
+  Anderson& a = anderson_workspace();
+  const std::size_t n = ws.rows.size();
+  const std::size_t dim = width * n;
+  const int every = std::max(1, settings.anderson_every);
+  int count = 0;  // difference columns held
+  int head = 0;   // slot of the next one
+  bool have_prev = false;
+  bool mixing = false;
+  double best = std::numeric_limits<double>::infinity();
+  int best_sweep = 0;
+  std::vector<std::uint32_t> colour_order;
+  SolveResult result;
+  for (int sweep = 1; sweep <= settings.max_sweeps; ++sweep) {
+    // Plain coloured sweeps (a fresh colour order each) until anderson_start_sweeps have not
+    // converged; then one colour order while mixing, since Anderson mixing extrapolates the
+    // iterates of one map G.
+    const SweepSums total =
+        coloured_sweep<kRolling, kCorrection>(run, 0, sweep, !mixing, colour_order, rng);
+    if (converged(settings, sweep, total, result)) return result;
+    if (sweep == anderson_start_sweeps) {
+      mixing = true;
+      a.point.resize(dim);
+      a.df.assign(dim * kDepth, 0.0);
+      a.dg.assign(dim * kDepth, 0.0);
+      std::fill(a.gram, a.gram + kDepth * kDepth, 0.0);
+      std::fill(a.rhs, a.rhs + kDepth, 0.0);
+      for (std::size_t k = 0; k < n; ++k) {
+        double x[3];
+        row_components<kRolling>(ws, k, x);
+        for (std::size_t c = 0; c < width; ++c)
+          a.point[width * k + c].x = x[c];
+      }
+      best = result.residual;
+      best_sweep = sweep;
+      continue;
+    }
+    if (!mixing) continue;
+    // Safeguard: on a non-smooth problem the mixing can stall (the projection undoing the
+    // extrapolation). Without a 10 % gain on the best residual for anderson_stall_sweeps sweeps,
+    // the rest of the solve runs plain sweeps, which converge on their own.
+    if (result.residual < 0.9 * best) {
+      best = result.residual;
+      best_sweep = sweep;
+    } else if (sweep - best_sweep > anderson_stall_sweeps) {
+      mixing = false;
+      continue;
+    }
+    if (sweep % every != 0) continue;
+    double dots[kDepth + 1];
+    anderson_differences<kRolling, kDepth>(ws, a, head, have_prev, dots);
+    if (!have_prev) {
+      have_prev = true;
+      continue;
+    }
+    // Column j's right-hand side dF_j . f_k = dF_j . f_{k-1} + dF_j . dF_new; the new column's
+    // is computed whole.
+    count = std::min(count + 1, kDepth);
+    for (int j = 0; j < kDepth; ++j) {
+      a.gram[head * kDepth + j] = dots[j];
+      a.gram[j * kDepth + head] = dots[j];
+      a.rhs[j] += dots[j];
+    }
+    a.rhs[head] = dots[kDepth];
+    head = (head + 1) % kDepth;
+    if (!mixing_coefficients(a, count, kDepth)) {
+      // Restart from G(x) with an empty history.
+      count = 0;
+      head = 0;
+      have_prev = false;
+      std::fill(a.df.begin(), a.df.end(), 0.0);
+      std::fill(a.dg.begin(), a.dg.end(), 0.0);
+      std::fill(a.gram, a.gram + kDepth * kDepth, 0.0);
+      std::fill(a.rhs, a.rhs + kDepth, 0.0);
+      continue;
+    }
+    anderson_mix<kRolling, kDepth>(ws, a, run.friction);
+  }
+  result.hit_cap = true;
+  return result;
+}
+
+template <bool kRolling, bool kCorrection>
+SolveResult run_anderson_depth(const ColouredRun& run, Rng& rng) {
+  switch (run.settings->anderson) {
+    case 1:
+      return run_coloured_anderson<kRolling, kCorrection, 1>(run, rng);
+    case 2:
+      return run_coloured_anderson<kRolling, kCorrection, 2>(run, rng);
+    case 3:
+      return run_coloured_anderson<kRolling, kCorrection, 3>(run, rng);
+    case 4:
+      return run_coloured_anderson<kRolling, kCorrection, 4>(run, rng);
+    case 5:
+      return run_coloured_anderson<kRolling, kCorrection, 5>(run, rng);
+    case 6:
+      return run_coloured_anderson<kRolling, kCorrection, 6>(run, rng);
+    case 7:
+      return run_coloured_anderson<kRolling, kCorrection, 7>(run, rng);
+    default:
+      return run_coloured_anderson<kRolling, kCorrection, 8>(run, rng);  // 8 and above
+  }
+}
+
 template <bool kRolling, bool kCorrection>
 SolveResult solve_coloured(Workspace& ws, const SolverSettings& settings, double friction,
                            Rng& rng) {
@@ -383,6 +677,10 @@ SolveResult solve_coloured(Workspace& ws, const SolverSettings& settings, double
   run.settings = &settings;
   run.friction = friction;
   run.threads = std::max(1, settings.threads);
+  if (settings.anderson > 0) {
+    run.threads = 1;
+    return run_anderson_depth<kRolling, kCorrection>(run, rng);
+  }
   if (run.threads == 1) return run_coloured<kRolling, kCorrection>(run, 0, rng, &rng);
   SpinBarrier barrier(run.threads);
   run.barrier = &barrier;

@@ -80,42 +80,50 @@ TEST(SolverKernel, FastFollowsTheReferenceTrajectory) {
 // (measured 5e-6). This is the stated agreement tolerance of the kernels.
 TEST(SolverKernel, AllKernelsSolveOneStepToTheSameAnswer) {
   const World pile = settled_pile(5);
-  auto one_step = [&](SolverKernel kernel, double omega, int threads) {
+  auto one_step = [&](SolverKernel kernel, double omega, int threads, int anderson) {
     World w = pile;
     w.mutable_def().solver.kernel = kernel;
     w.mutable_def().solver.relaxation = omega;
     w.mutable_def().solver.threads = threads;
+    w.mutable_def().solver.anderson = anderson;
     w.mutable_def().solver.tolerance = 1e-7;
     w.mutable_def().solver.max_sweeps = 20000;
     w.step();
     return w;
   };
-  const World reference = one_step(SolverKernel::reference, 1.0, 1);
+  const World reference = one_step(SolverKernel::reference, 1.0, 1, 0);
   const double floor_reference = reference.wall_loads()[0].force.y;
   struct Case {
     SolverKernel kernel;
     double omega;
     int threads;
+    int anderson;
   };
-  for (const Case c : {Case{SolverKernel::fast, 1.0, 1}, Case{SolverKernel::fast, 1.5, 1},
-                       Case{SolverKernel::colored, 1.0, 1}, Case{SolverKernel::colored, 1.5, 2}}) {
-    const World w = one_step(c.kernel, c.omega, c.threads);
-    SCOPED_TRACE(testing::Message() << "kernel " << static_cast<int>(c.kernel) << " omega "
-                                    << c.omega << " threads " << c.threads);
+  for (const Case c :
+       {Case{SolverKernel::fast, 1.0, 1, 0}, Case{SolverKernel::fast, 1.5, 1, 0},
+        Case{SolverKernel::colored, 1.0, 1, 0}, Case{SolverKernel::colored, 1.5, 2, 0},
+        Case{SolverKernel::colored, 1.0, 1, 3}, Case{SolverKernel::colored, 1.0, 1, 8}}) {
+    const World w = one_step(c.kernel, c.omega, c.threads, c.anderson);
+    SCOPED_TRACE(testing::Message()
+                 << "kernel " << static_cast<int>(c.kernel) << " omega " << c.omega << " threads "
+                 << c.threads << " anderson " << c.anderson);
     EXPECT_LT(max_velocity_difference(reference, w), 1e-5);
     EXPECT_NEAR(w.wall_loads()[0].force.y / floor_reference, 1.0, 1e-4);
   }
 }
 
-// Colouring keeps the physics of a settling pile: the floor of a periodic pile carries its weight
-// (the test of pile_test.cpp, with the coloured kernel on one thread; the thread count cannot
-// change the result, see below).
-TEST(SolverKernel, ColouredKernelSettlesAPileOntoItsWeight) {
+// Colouring, with and without Anderson mixing, keeps the physics of a settling pile: the floor of
+// a periodic pile carries its weight (the test of pile_test.cpp, with the coloured kernel on one
+// thread; the thread count cannot change the result, see below).
+class ColouredPile : public testing::TestWithParam<int> {};
+
+TEST_P(ColouredPile, SettlesOntoItsWeight) {
   WorldDef def;
   def.solver.dt = 0.01;
   def.solver.tolerance = 1e-4;
   def.solver.min_sweeps = 1;
   def.solver.kernel = SolverKernel::colored;
+  def.solver.anderson = GetParam();
   def.periodic_x = true;
   def.x_max = 13.0;
   World world(def);
@@ -130,6 +138,45 @@ TEST(SolverKernel, ColouredKernelSettlesAPileOntoItsWeight) {
   EXPECT_LT(max_overlap(world.model(), world.state()), 0.01 * 0.5);
 }
 
+INSTANTIATE_TEST_SUITE_P(AndersonDepth, ColouredPile, testing::Values(0, 3));
+
+// Anderson mixing (an option, docs/theory.md section 4.1, docs/decisions/0008) cuts the sweeps
+// to the same tolerance on a pile still settling. A 600-disc pile, about 30 layers, in a
+// frictional box, settled (at eps = 1e-4 its warm-started steps then need only a few sweeps);
+// then 20 steps at eps = 1e-5: the mixed solves take at most half the sweeps of plain coloured
+// NSGS (measured 631 against 2599, 0.24) and end within 1e-3 (length / time; measured 1.6e-4)
+// of them.
+TEST(SolverKernel, AndersonMixingCutsTheSweeps) {
+  WorldDef def;
+  def.solver.dt = 0.01;
+  def.solver.tolerance = 1e-4;
+  def.solver.min_sweeps = 1;
+  def.material.friction = 0.3;
+  World pile(def);
+  test::fill_box(pile, 600, 20.0, 17, 0.4, 0.6);
+  for (int s = 0; s < 1500; ++s)
+    pile.step();
+  auto run = [&](int anderson, long& sweeps) {
+    World w = pile;
+    w.mutable_def().solver.kernel = SolverKernel::colored;
+    w.mutable_def().solver.anderson = anderson;
+    w.mutable_def().solver.tolerance = 1e-5;
+    sweeps = 0;
+    for (int s = 0; s < 20; ++s) {
+      w.step();
+      sweeps += w.last_stats().sweeps;
+      EXPECT_FALSE(w.last_stats().hit_cap);
+    }
+    return w;
+  };
+  long plain = 0, mixed = 0;
+  const World a = run(0, plain);
+  const World b = run(3, mixed);
+  EXPECT_LE(static_cast<double>(mixed), 0.5 * static_cast<double>(plain))
+      << "plain " << plain << " mixed " << mixed;
+  EXPECT_LT(max_velocity_difference(a, b), 1e-3);
+}
+
 // Rows of one colour share no movable body, and the residual is summed per fixed block, so the
 // coloured kernel gives the same bits for any number of threads.
 TEST(SolverKernel, ColouredKernelIsBitIdenticalForAnyThreadCount) {
@@ -138,6 +185,7 @@ TEST(SolverKernel, ColouredKernelIsBitIdenticalForAnyThreadCount) {
     def.solver.dt = 0.01;
     def.solver.tolerance = 1e-5;
     def.solver.kernel = SolverKernel::colored;
+    def.solver.anderson = 0;
     def.solver.threads = threads;
     def.solver.relaxation = 1.2;
     def.material.rolling_friction = 0.05;
@@ -152,6 +200,27 @@ TEST(SolverKernel, ColouredKernelIsBitIdenticalForAnyThreadCount) {
   const std::uint64_t one = run(1);
   EXPECT_EQ(one, run(2));
   EXPECT_EQ(one, run(3));
+}
+
+// With Anderson mixing the solve runs on one thread whatever `threads` says: same bits.
+TEST(SolverKernel, AndersonMixingIgnoresTheThreadCount) {
+  auto run = [](int threads) {
+    WorldDef def;
+    def.solver.dt = 0.01;
+    def.solver.tolerance = 1e-5;
+    def.solver.kernel = SolverKernel::colored;
+    def.solver.anderson = 3;
+    def.solver.threads = threads;
+    def.material.rolling_friction = 0.05;
+    def.material.cohesion_force = 0.2;
+    def.material.cohesion_range = 0.02;
+    World world(def);
+    test::fill_box(world, 600, 20.0, 13);
+    for (int s = 0; s < 300; ++s)
+      world.step();
+    return hash_state(world.state());
+  };
+  EXPECT_EQ(run(1), run(2));
 }
 
 }  // namespace

@@ -82,6 +82,23 @@ TEST(Scene, OverridesSetNumbersStringsArraysAndNewKeys) {
   EXPECT_EQ(s.name, "my run");
 }
 
+TEST(Scene, SolverKernelKeys) {
+  const Scene d = parse_scene(minimal, "scene.toml");
+  EXPECT_EQ(d.world.solver.kernel, SolverKernel::fast);
+  EXPECT_EQ(d.world.solver.anderson, 0);
+  EXPECT_EQ(d.world.solver.threads, 1);
+  const Scene s =
+      parse_scene(minimal, "scene.toml",
+                  std::vector<Override>{
+                      {"solver.kernel=colored"}, {"solver.anderson=3"}, {"solver.threads=2"}});
+  EXPECT_EQ(s.world.solver.kernel, SolverKernel::colored);
+  EXPECT_EQ(s.world.solver.anderson, 3);
+  EXPECT_EQ(s.world.solver.threads, 2);
+  const Scene r =
+      parse_scene(minimal, "scene.toml", std::vector<Override>{{"solver.kernel=reference"}});
+  EXPECT_EQ(r.world.solver.kernel, SolverKernel::reference);
+}
+
 TEST(Scene, ResolvedSceneParsesBackToTheSameScene) {
   const std::string text = std::string(minimal) + R"(
 [[bodies]]
@@ -149,6 +166,16 @@ TEST(SceneErrors, OutOfRangeValues) {
             std::string::npos);
   EXPECT_NE(error_of(minimal, {"particles.0.radius={min=0.5, max=0.4}"}).find("expected max >="),
             std::string::npos);
+}
+
+TEST(SceneErrors, AndersonNeedsTheColouredKernel) {
+  EXPECT_EQ(error_of(minimal, {"solver.anderson=3"}),
+            "--set solver.anderson=3: solver.anderson: expected 0 unless kernel = \"colored\", "
+            "got 3");
+  EXPECT_NE(error_of(minimal, {"solver.kernel=colored", "solver.anderson=9"}).find("got 9"),
+            std::string::npos);
+  EXPECT_NE(error_of(minimal, {"solver.threads=0"}).find("solver.threads"), std::string::npos);
+  EXPECT_EQ(error_of(minimal, {"solver.kernel=colored", "solver.anderson=3"}), "");
 }
 
 TEST(SceneErrors, ChoiceSuggestsTheClosestOption) {
