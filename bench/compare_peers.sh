@@ -9,6 +9,7 @@
 # usage: bench/compare_peers.sh [SIZES="4000 16000"] [REPS=3] [CODES="qs qs2 box2d lammps"]
 #   qs     quicksand, coloured NSGS, 1 thread, eps = QS_TOL (default 1e-4), dt 0.01
 #   qs2    the same with 2 threads
+#   qsaa   coloured NSGS with Anderson mixing of depth 3 (docs/theory.md section 4.1), 1 thread
 #   qsref  quicksand's scalar reference kernel (slow; for the record)
 #   box2d  Box2D 2.4.1, the best settled run of ../shared/bench/RESULTS.md: dt 1/120, 8/3
 #          iterations, sleeping on, lengths x2
@@ -69,12 +70,12 @@ print(d.get("wall_s", float("nan")), d.get("user_s", float("nan")), d["overlap_m
 EOF
 }
 
-run_qs() {  # N rep code kernel threads
-  local n=$1 rep=$2 code=$3 kernel=$4 threads=$5
+run_qs() {  # N rep code kernel threads anderson
+  local n=$1 rep=$2 code=$3 kernel=$4 threads=$5 anderson=${6:-0}
   local o=$peers/out/$CASE/${code}_${n}_r$rep
   mkdir -p "$o"
   env time -v -o "$o/time.txt" "$qs_bin" "$peers/${CASE}_$n.txt" --T "$T" --dt "$dt" --tol "$tol" \
-    --kernel "$kernel" --threads "$threads" --out "$o" >"$o/log.txt"
+    --kernel "$kernel" --threads "$threads" --anderson "$anderson" --out "$o" >"$o/log.txt"
   "$py" "$peers/analyze.py" --peer "$code" --N "$n" --state "$o/final.txt" --time "$o/time.txt" \
     --ke "$o/ke.txt" --out "$o/metrics.json" >/dev/null
   read -r wall user ov settled ke vmax < <(summarise "$o/metrics.json")
@@ -109,6 +110,7 @@ for n in $sizes; do
       case $code in
         qs) run_qs "$n" "$rep" qs colored 1 ;;
         qs2) run_qs "$n" "$rep" qs2 colored 2 ;;
+        qsaa) run_qs "$n" "$rep" qsaa colored 1 3 ;;
         qsref) run_qs "$n" "$rep" qsref reference 1 ;;
         box2d | lammps) run_peer "$n" "$rep" "$code" ;;
         *) echo "compare_peers: unknown code $code" >&2; exit 2 ;;
@@ -124,6 +126,7 @@ rows = list(csv.DictReader(open(sys.argv[1])))
 cmd, tol, dt = sys.argv[3], sys.argv[4], sys.argv[5]
 names = {"qs": "quicksand, coloured NSGS, 1 thread (eps %s, dt %s)" % (tol, dt),
          "qs2": "quicksand, coloured NSGS, 2 threads (eps %s, dt %s)" % (tol, dt),
+         "qsaa": "quicksand, coloured NSGS + Anderson(3), 1 thread (eps %s, dt %s)" % (tol, dt),
          "qsref": "quicksand, scalar reference kernel (eps %s, dt %s)" % (tol, dt),
          "box2d": "Box2D 2.4.1 (dt 1/120, 8/3 it, sleep on, x2)",
          "lammps": "LAMMPS 2022 granular (dt t_c/20)"}
