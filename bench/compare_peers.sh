@@ -10,6 +10,7 @@
 #   qs     quicksand, coloured NSGS, 1 thread, eps = QS_TOL (default 1e-4), dt 0.01
 #   qs2    the same with 2 threads
 #   qsaa   coloured NSGS with Anderson mixing of depth 3 (docs/theory.md section 4.1), 1 thread
+#   qsd    domain-wise NSGS (2 domains, coloured within each), 1 thread; qsd2: 2 threads
 #   qsref  quicksand's scalar reference kernel (slow; for the record)
 #   box2d  Box2D 2.4.1, the best settled run of ../shared/bench/RESULTS.md: dt 1/120, 8/3
 #          iterations, sleeping on, lengths x2
@@ -111,6 +112,8 @@ for n in $sizes; do
         qs) run_qs "$n" "$rep" qs colored 1 ;;
         qs2) run_qs "$n" "$rep" qs2 colored 2 ;;
         qsaa) run_qs "$n" "$rep" qsaa colored 1 3 ;;
+        qsd) run_qs "$n" "$rep" qsd domains 1 ;;
+        qsd2) run_qs "$n" "$rep" qsd2 domains 2 ;;
         qsref) run_qs "$n" "$rep" qsref reference 1 ;;
         box2d | lammps) run_peer "$n" "$rep" "$code" ;;
         *) echo "compare_peers: unknown code $code" >&2; exit 2 ;;
@@ -127,6 +130,8 @@ cmd, tol, dt = sys.argv[3], sys.argv[4], sys.argv[5]
 names = {"qs": "quicksand, coloured NSGS, 1 thread (eps %s, dt %s)" % (tol, dt),
          "qs2": "quicksand, coloured NSGS, 2 threads (eps %s, dt %s)" % (tol, dt),
          "qsaa": "quicksand, coloured NSGS + Anderson(3), 1 thread (eps %s, dt %s)" % (tol, dt),
+         "qsd": "quicksand, domain-wise NSGS (2 domains), 1 thread (eps %s, dt %s)" % (tol, dt),
+         "qsd2": "quicksand, domain-wise NSGS (2 domains), 2 threads (eps %s, dt %s)" % (tol, dt),
          "qsref": "quicksand, scalar reference kernel (eps %s, dt %s)" % (tol, dt),
          "box2d": "Box2D 2.4.1 (dt 1/120, 8/3 it, sleep on, x2)",
          "lammps": "LAMMPS 2022 granular (dt t_c/20)"}

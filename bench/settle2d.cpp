@@ -2,9 +2,9 @@
 // walls at y = 0, x = 0, x = 40, density 1, gravity 1, mu = 0.3, no cohesion, settle for T.
 //
 // usage: qs_settle2d FILE [--T 30] [--dt 0.01] [--tol 1e-4] [--min-sweeps 1]
-//                         [--max-sweeps 10000] [--seed 1] [--kernel reference|fast|colored]
+//                         [--max-sweeps 10000] [--seed 1] [--kernel reference|fast|colored|domains]
 //                         [--omega 1] [--vtol 0] [--anderson 0]
-//                         [--anderson-every 1] [--threads 1] [--out DIR]
+//                         [--anderson-every 1] [--domains 2] [--threads 1] [--out DIR]
 // Prints one `key value` line per metric (time per step, sweeps per step, contact updates per
 // second, max overlap over the mean radius, floor force over the weight, kinetic energy).
 #include <algorithm>
@@ -27,7 +27,8 @@ int main(int argc, char** argv) {
     return 2;
   }
   double total_time = 30.0, dt = 0.01, tol = 1e-4;
-  long min_sweeps = 1, max_sweeps = 10000, seed = 1, threads = 1, anderson = 0, every = 1;
+  long min_sweeps = 1, max_sweeps = 10000, seed = 1, threads = 1, anderson = 0, every = 1,
+       domains = 2;
   double omega = 1.0, vtol = 0.0;
   std::string kernel = "fast";
   std::string out_dir;  // --out DIR: final.txt (x y r vx vy w) and ke.txt (t KE), as the peers
@@ -54,6 +55,8 @@ int main(int argc, char** argv) {
       omega = std::atof(v);
     else if (key == "--anderson")
       anderson = std::atol(v);
+    else if (key == "--domains")
+      domains = std::atol(v);
     else if (key == "--anderson-every")
       every = std::atol(v);
     else if (key == "--vtol")
@@ -77,6 +80,7 @@ int main(int argc, char** argv) {
   def.solver.velocity_tolerance = vtol;
   def.solver.anderson = static_cast<int>(anderson);
   def.solver.anderson_every = static_cast<int>(every);
+  def.solver.domains = static_cast<int>(domains);
   def.solver.threads = static_cast<int>(threads);
   if (kernel == "reference")
     def.solver.kernel = qs::SolverKernel::reference;
@@ -84,6 +88,8 @@ int main(int argc, char** argv) {
     def.solver.kernel = qs::SolverKernel::fast;
   else if (kernel == "colored")
     def.solver.kernel = qs::SolverKernel::colored;
+  else if (kernel == "domains")
+    def.solver.kernel = qs::SolverKernel::domains;
   else {
     std::fprintf(stderr, "qs_settle2d: unknown kernel %s\n", kernel.c_str());
     return 2;

@@ -78,6 +78,11 @@ enum class SolverKernel : std::uint8_t {
   // order. Runs on `threads` threads; bit-identical for any thread count. With `anderson` > 0
   // the sweeps are Anderson-mixed (one colour order while mixing) on one thread.
   colored = 2,
+  // Domain-wise Gauss-Seidel (MODEL.md section 8): the rows, in memory order, are cut into
+  // `domains` runs; each sweep visits every domain's interior rows in a fresh random order, the
+  // domains on `threads` threads at once, then the rows between domains on one thread.
+  // Bit-identical for any thread count at a given `domains`.
+  domains = 3,
 };
 
 struct SolverSettings {
@@ -99,6 +104,7 @@ struct SolverSettings {
   // number of earlier sweeps mixed, in [0, 8]; 0 is plain NSGS.
   int anderson = 0;
   int anderson_every = 1;  // sweeps between two mixings, >= 1
+  int domains = 2;         // domains of the `domains` kernel, >= 1
 };
 
 struct WorldDef {

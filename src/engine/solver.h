@@ -35,6 +35,9 @@ SolveResult solve_rows_fast(std::span<ContactRow> rows, std::span<BodyVelocity> 
 SolveResult solve_rows_colored(std::span<ContactRow> rows, std::span<BodyVelocity> velocity,
                                const SolverSettings& settings, double friction, bool rolling,
                                Rng& rng);
+SolveResult solve_rows_domains(std::span<ContactRow> rows, std::span<BodyVelocity> velocity,
+                               const SolverSettings& settings, double friction, bool rolling,
+                               Rng& rng);
 
 // Fisher-Yates shuffle of `order` with the project's generator.
 void shuffle(std::span<std::uint32_t> order, Rng& rng);

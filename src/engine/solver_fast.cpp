@@ -696,6 +696,204 @@ SolveResult solve_coloured(Workspace& ws, const SolverSettings& settings, double
   return result;
 }
 
+// ---- Domain-wise Gauss-Seidel ------------------------------------------------------------------
+// The rows, in memory (pair-key) order, are cut into `domains` runs of equal length; a domain owns
+// the discs that its rows' first bodies span. A row whose movable bodies all belong to one domain
+// is interior to it; any other row is a boundary row. A sweep visits every domain's interior rows
+// in a fresh random order, the domains concurrently (they share no movable body), then the
+// boundary rows in a fresh random order on one thread: two barriers a sweep. Each domain and the
+// boundary draw their orders from their own generator, seeded from State::rng at the start of the
+// solve, and the eq. (14) sums are added per domain in domain order, so the result depends on
+// `domains` but not on the number of threads.
+
+struct DomainPlan {
+  // The rows are packed list by list (the interior rows of each domain, then the boundary rows),
+  // each list grouped by colour (rows of a colour share no movable body) and in memory order
+  // within a colour; begin[l] holds the first packed row of each colour of list l (and its end).
+  std::vector<std::vector<std::uint32_t>> begin;
+  std::vector<Rng> rng;            // one generator per list
+  std::vector<SweepSums> sums;     // per list, two buffers (sweep parity)
+  std::vector<std::uint32_t> map;  // packed row -> input row
+};
+
+DomainPlan& domain_workspace() {
+  thread_local DomainPlan p;
+  return p;
+}
+
+// Splits, colours and orders the input rows; fills plan.map for pack().
+void plan_domains(std::span<const ContactRow> rows, std::size_t discs, int domains, Rng& rng,
+                  DomainPlan& plan) {
+  const std::size_t n = rows.size();
+  const std::size_t lists = static_cast<std::size_t>(domains) + 1;
+  auto movable = [&](std::uint32_t body, double w, double i) {
+    return body < discs && (w != 0.0 || i != 0.0);
+  };
+  // owner[disc] = its domain: the domain of the first row (in memory order) it is the first
+  // movable body of; discs that are no row's first body join the domain of the disc before.
+  static thread_local std::vector<std::int32_t> owner;
+  owner.assign(discs, -1);
+  for (int d = 0; d < domains; ++d) {
+    const std::size_t k0 = n * static_cast<std::size_t>(d) / static_cast<std::size_t>(domains);
+    const std::size_t k1 = n * static_cast<std::size_t>(d + 1) / static_cast<std::size_t>(domains);
+    for (std::size_t k = k0; k < k1; ++k) {
+      const ContactRow& r = rows[k];
+      const std::uint32_t a = movable(r.a, r.wa, r.ia) ? r.a : r.b;
+      if (a < discs && owner[a] < 0) owner[a] = d;
+    }
+  }
+  std::int32_t last = 0;
+  for (std::size_t i = 0; i < discs; ++i) {
+    if (owner[i] < 0)
+      owner[i] = last;
+    else
+      last = owner[i];
+  }
+  std::vector<std::vector<std::uint32_t>> list(lists);
+  for (std::uint32_t k = 0; k < n; ++k) {
+    const ContactRow& r = rows[k];
+    const std::int32_t da = movable(r.a, r.wa, r.ia) ? owner[r.a] : -1;
+    const std::int32_t db = movable(r.b, r.wb, r.ib) ? owner[r.b] : -1;
+    std::int32_t d = da >= 0 ? da : db;
+    if ((da >= 0 && db >= 0 && da != db) || d < 0) d = domains;  // boundary
+    list[static_cast<std::size_t>(d)].push_back(k);
+  }
+  plan.rng.clear();
+  for (std::size_t l = 0; l < lists; ++l) {
+    const std::uint64_t hi = rng.next_u32();
+    const std::uint64_t lo = rng.next_u32();
+    plan.rng.emplace_back((hi << 32) | lo);
+  }
+  // Greedy colouring of each list in a random order, then a stable counting sort by colour (as
+  // colour_rows); rows without a free colour among 64 share one last group.
+  static thread_local std::vector<std::uint64_t> masks;
+  masks.assign(discs, 0);
+  plan.begin.resize(lists);
+  plan.map.clear();
+  plan.map.reserve(n);
+  std::vector<std::uint32_t> order;
+  std::vector<std::uint8_t> colour;
+  for (std::size_t l = 0; l < lists; ++l) {
+    const std::vector<std::uint32_t>& li = list[l];
+    const std::size_t m = li.size();
+    order.resize(m);
+    for (std::uint32_t i = 0; i < m; ++i)
+      order[i] = i;
+    shuffle(order, plan.rng[l]);
+    colour.assign(m, 0);
+    int used = 0;
+    for (const std::uint32_t i : order) {
+      const ContactRow& r = rows[li[i]];
+      const bool ma = movable(r.a, r.wa, r.ia), mb = movable(r.b, r.wb, r.ib);
+      const std::uint64_t busy = (ma ? masks[r.a] : 0) | (mb ? masks[r.b] : 0);
+      const int c = busy == ~std::uint64_t{0} ? max_colours : std::countr_one(busy);
+      if (c < max_colours) {
+        if (ma) masks[r.a] |= std::uint64_t{1} << c;
+        if (mb) masks[r.b] |= std::uint64_t{1} << c;
+      }
+      colour[i] = static_cast<std::uint8_t>(c);
+      used = std::max(used, c + 1);
+    }
+    for (const std::uint32_t k : li) {
+      const ContactRow& r = rows[k];
+      if (r.a < discs) masks[r.a] = 0;
+      if (r.b < discs) masks[r.b] = 0;
+    }
+    std::vector<std::uint32_t>& begin = plan.begin[l];
+    begin.assign(static_cast<std::size_t>(used) + 1, 0);
+    for (std::size_t i = 0; i < m; ++i)
+      ++begin[colour[i] + 1u];
+    for (int c = 0; c < used; ++c)
+      begin[c + 1] += begin[c];
+    std::vector<std::uint32_t> next(begin.begin(), begin.end() - 1);
+    const std::uint32_t base = static_cast<std::uint32_t>(plan.map.size());
+    plan.map.resize(base + m);
+    for (std::size_t i = 0; i < m; ++i)
+      plan.map[base + next[colour[i]]++] = li[i];
+    for (std::uint32_t& x : begin)
+      x += base;
+  }
+  plan.sums.assign(2 * lists, SweepSums{});
+}
+
+// One sweep of one list: its colours in a fresh random order, each colour's rows in memory order.
+template <bool kRolling, bool kCorrection>
+void sweep_list(Workspace& ws, const std::vector<std::uint32_t>& begin,
+                std::vector<std::uint32_t>& colour_order, Rng& rng, double friction, double omega,
+                SweepSums& sums) {
+  const std::size_t colours = begin.size() - 1;
+  if (colours == 0) return;
+  colour_order.resize(colours);
+  for (std::size_t c = 0; c < colours; ++c)
+    colour_order[c] = static_cast<std::uint32_t>(c);
+  shuffle(colour_order, rng);
+  FastRow* rows = ws.rows.data();
+  RollingRow* roll = kRolling ? ws.rolling.data() : nullptr;
+  FastBody* body = ws.bodies.data();
+  for (const std::uint32_t c : colour_order) {
+    for (std::uint32_t k = begin[c]; k < begin[c + 1]; ++k)
+      visit<kRolling, kCorrection>(rows[k], kRolling ? roll + k : nullptr, body, friction, omega,
+                                   sums);
+  }
+}
+
+template <bool kRolling, bool kCorrection>
+SolveResult run_domains(Workspace& ws, DomainPlan& plan, const SolverSettings& settings,
+                        double friction, int workers, int thread, SpinBarrier* barrier) {
+  const std::size_t lists = plan.begin.size();
+  const std::size_t domains = lists - 1;
+  std::vector<std::uint32_t> colour_order;
+  SolveResult result;
+  for (int sweep = 1; sweep <= settings.max_sweeps; ++sweep) {
+    SweepSums* sums = plan.sums.data() + static_cast<std::size_t>(sweep % 2) * lists;
+    for (std::size_t d = static_cast<std::size_t>(thread); d < domains;
+         d += static_cast<std::size_t>(workers)) {
+      SweepSums s;
+      sweep_list<kRolling, kCorrection>(ws, plan.begin[d], colour_order, plan.rng[d], friction,
+                                        settings.relaxation, s);
+      sums[d] = s;
+    }
+    if (workers > 1) barrier->arrive_and_wait();
+    if (thread == 0) {
+      SweepSums s;
+      sweep_list<kRolling, kCorrection>(ws, plan.begin[domains], colour_order, plan.rng[domains],
+                                        friction, settings.relaxation, s);
+      sums[domains] = s;
+    }
+    if (workers > 1) barrier->arrive_and_wait();
+    SweepSums total;
+    for (std::size_t l = 0; l < lists; ++l) {
+      total.change += sums[l].change;
+      total.force += sums[l].force;
+      total.correction = std::max(total.correction, sums[l].correction);
+    }
+    if (converged(settings, sweep, total, result)) return result;
+  }
+  result.hit_cap = true;
+  return result;
+}
+
+template <bool kRolling, bool kCorrection>
+SolveResult solve_domains(Workspace& ws, DomainPlan& plan, const SolverSettings& settings,
+                          double friction) {
+  const int workers = std::clamp(settings.threads, 1, static_cast<int>(plan.begin.size()) - 1);
+  if (workers == 1)
+    return run_domains<kRolling, kCorrection>(ws, plan, settings, friction, 1, 0, nullptr);
+  SpinBarrier barrier(workers);
+  std::vector<std::thread> pool;
+  pool.reserve(static_cast<std::size_t>(workers - 1));
+  for (int t = 1; t < workers; ++t) {
+    pool.emplace_back([&, t] {
+      run_domains<kRolling, kCorrection>(ws, plan, settings, friction, workers, t, &barrier);
+    });
+  }
+  const SolveResult result =
+      run_domains<kRolling, kCorrection>(ws, plan, settings, friction, workers, 0, &barrier);
+  for (std::thread& w : pool)
+    w.join();
+  return result;
+}
+
 }  // namespace
 
 SolveResult solve_rows_fast(std::span<ContactRow> rows, std::span<BodyVelocity> velocity,
@@ -728,6 +926,27 @@ SolveResult solve_rows_colored(std::span<ContactRow> rows, std::span<BodyVelocit
                         : solve_coloured<false, false>(ws, settings, friction, rng);
   }
   unpack(rows, velocity, map, rolling, ws);
+  return result;
+}
+
+SolveResult solve_rows_domains(std::span<ContactRow> rows, std::span<BodyVelocity> velocity,
+                               const SolverSettings& settings, double friction, bool rolling,
+                               Rng& rng) {
+  if (rows.empty()) return {};
+  Workspace& ws = workspace();
+  DomainPlan& plan = domain_workspace();
+  plan_domains(rows, velocity.size() - 1, std::max(1, settings.domains), rng, plan);
+  pack(rows, velocity, plan.map, rolling, ws);
+  const bool correction = settings.velocity_tolerance > 0.0;
+  SolveResult result;
+  if (rolling) {
+    result = correction ? solve_domains<true, true>(ws, plan, settings, friction)
+                        : solve_domains<true, false>(ws, plan, settings, friction);
+  } else {
+    result = correction ? solve_domains<false, true>(ws, plan, settings, friction)
+                        : solve_domains<false, false>(ws, plan, settings, friction);
+  }
+  unpack(rows, velocity, plan.map, rolling, ws);
   return result;
 }
 

@@ -228,6 +228,10 @@ void World::step() {
       solve = detail::solve_rows_colored(rows_, solver_velocity_, settings, material.friction,
                                          rolling, state_.rng);
       break;
+    case SolverKernel::domains:
+      solve = detail::solve_rows_domains(rows_, solver_velocity_, settings, material.friction,
+                                         rolling, state_.rng);
+      break;
     case SolverKernel::fast:
     default:
       solve = detail::solve_rows_fast(rows_, solver_velocity_, settings, material.friction, rolling,

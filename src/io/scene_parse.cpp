@@ -209,12 +209,13 @@ void read_solver(TableReader r, SolverSettings& s) {
   s.seed = static_cast<std::uint64_t>(r.integer("seed", static_cast<std::int64_t>(s.seed), 0,
                                                 std::numeric_limits<std::int64_t>::max()));
   s.skin = r.number("skin", s.skin, Range::non_negative());
-  static const std::string kernels[] = {"reference", "fast", "colored"};
+  static const std::string kernels[] = {"reference", "fast", "colored", "domains"};
   const std::string kernel =
       r.choice("kernel", kernels[static_cast<std::size_t>(s.kernel)], kernels);
   s.kernel = kernel == "reference" ? SolverKernel::reference
              : kernel == "fast"    ? SolverKernel::fast
-                                   : SolverKernel::colored;
+             : kernel == "colored" ? SolverKernel::colored
+                                   : SolverKernel::domains;
   s.anderson = static_cast<int>(r.integer("anderson", s.anderson, 0, 8));
   if (s.kernel != SolverKernel::colored) {
     if (r.has("anderson") && s.anderson > 0)
@@ -223,6 +224,7 @@ void read_solver(TableReader r, SolverSettings& s) {
     s.anderson = 0;
   }
   s.threads = static_cast<int>(r.integer("threads", s.threads, 1, 256));
+  s.domains = static_cast<int>(r.integer("domains", s.domains, 1, 256));
   r.finish();
 }
 

@@ -102,7 +102,8 @@ TEST(SolverKernel, AllKernelsSolveOneStepToTheSameAnswer) {
   for (const Case c :
        {Case{SolverKernel::fast, 1.0, 1, 0}, Case{SolverKernel::fast, 1.5, 1, 0},
         Case{SolverKernel::colored, 1.0, 1, 0}, Case{SolverKernel::colored, 1.5, 2, 0},
-        Case{SolverKernel::colored, 1.0, 1, 3}, Case{SolverKernel::colored, 1.0, 1, 8}}) {
+        Case{SolverKernel::colored, 1.0, 1, 3}, Case{SolverKernel::colored, 1.0, 1, 8},
+        Case{SolverKernel::domains, 1.0, 1, 0}, Case{SolverKernel::domains, 1.0, 2, 0}}) {
     const World w = one_step(c.kernel, c.omega, c.threads, c.anderson);
     SCOPED_TRACE(testing::Message()
                  << "kernel " << static_cast<int>(c.kernel) << " omega " << c.omega << " threads "
@@ -139,6 +140,28 @@ TEST_P(ColouredPile, SettlesOntoItsWeight) {
 }
 
 INSTANTIATE_TEST_SUITE_P(AndersonDepth, ColouredPile, testing::Values(0, 3));
+
+// The same for domain-wise Gauss-Seidel, on two threads.
+TEST(SolverKernel, DomainKernelSettlesAPileOntoItsWeight) {
+  WorldDef def;
+  def.solver.dt = 0.01;
+  def.solver.tolerance = 1e-4;
+  def.solver.min_sweeps = 1;
+  def.solver.kernel = SolverKernel::domains;
+  def.solver.threads = 2;
+  def.periodic_x = true;
+  def.x_max = 13.0;
+  World world(def);
+  test::fill_box(world, 240, 13.0, 5, 0.4, 0.6, false);
+  for (int s = 0; s < 2500; ++s)
+    world.step();
+  world.mutable_def().solver.tolerance = 1e-8;
+  for (int s = 0; s < 20; ++s)
+    world.step();
+  const double weight = test::total_weight(world);
+  EXPECT_NEAR(-world.wall_loads()[0].force.y / weight, 1.0, 1e-3);
+  EXPECT_LT(max_overlap(world.model(), world.state()), 0.01 * 0.5);
+}
 
 // Anderson mixing (an option, docs/theory.md section 4.1, docs/decisions/0008) cuts the sweeps
 // to the same tolerance on a pile still settling. A 600-disc pile, about 30 layers, in a
@@ -200,6 +223,34 @@ TEST(SolverKernel, ColouredKernelIsBitIdenticalForAnyThreadCount) {
   const std::uint64_t one = run(1);
   EXPECT_EQ(one, run(2));
   EXPECT_EQ(one, run(3));
+}
+
+// Domains share no movable body and the sums are added per domain in domain order: for a given
+// number of domains, any thread count gives the same bits; another domain count another order.
+TEST(SolverKernel, DomainKernelIsBitIdenticalForAnyThreadCount) {
+  auto run = [](int domains, int threads) {
+    WorldDef def;
+    def.solver.dt = 0.01;
+    def.solver.tolerance = 1e-5;
+    def.solver.kernel = SolverKernel::domains;
+    def.solver.domains = domains;
+    def.solver.threads = threads;
+    def.material.rolling_friction = 0.05;
+    def.material.cohesion_force = 0.2;
+    def.material.cohesion_range = 0.02;
+    World world(def);
+    test::fill_box(world, 600, 20.0, 11);
+    for (int s = 0; s < 300; ++s)
+      world.step();
+    return hash_state(world.state());
+  };
+  const std::uint64_t two = run(2, 1);
+  EXPECT_EQ(two, run(2, 2));
+  EXPECT_EQ(two, run(2, 3));
+  const std::uint64_t three = run(3, 1);
+  EXPECT_EQ(three, run(3, 2));
+  EXPECT_EQ(three, run(3, 3));
+  EXPECT_NE(two, three);
 }
 
 // With Anderson mixing the solve runs on one thread whatever `threads` says: same bits.

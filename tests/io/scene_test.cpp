@@ -97,6 +97,11 @@ TEST(Scene, SolverKernelKeys) {
   const Scene r =
       parse_scene(minimal, "scene.toml", std::vector<Override>{{"solver.kernel=reference"}});
   EXPECT_EQ(r.world.solver.kernel, SolverKernel::reference);
+  const Scene m =
+      parse_scene(minimal, "scene.toml",
+                  std::vector<Override>{{"solver.kernel=domains"}, {"solver.domains=4"}});
+  EXPECT_EQ(m.world.solver.kernel, SolverKernel::domains);
+  EXPECT_EQ(m.world.solver.domains, 4);
 }
 
 TEST(Scene, ResolvedSceneParsesBackToTheSameScene) {
