@@ -231,7 +231,7 @@ TEST(SolverKernel, DomainKernelIsBitIdenticalForAnyThreadCount) {
   auto run = [](int domains, int threads) {
     WorldDef def;
     def.solver.dt = 0.01;
-    def.solver.tolerance = 1e-5;
+    def.solver.tolerance = 1e-4;
     def.solver.kernel = SolverKernel::domains;
     def.solver.domains = domains;
     def.solver.threads = threads;
