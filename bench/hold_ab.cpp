@@ -8,10 +8,10 @@
 //   VARIANT: kernel[:anderson depth[:tolerance]], e.g. fast colored colored:3 colored:3:1e-6
 #include <cstdio>
 #include <cstdlib>
-#include <sstream>
 #include <string>
 #include <vector>
 
+#include "bench_util.h"
 #include "qs/experiments/prepare.h"
 
 int main(int argc, char** argv) {
@@ -49,23 +49,12 @@ int main(int argc, char** argv) {
   std::printf("%-22s %7s %10s %7s %8s %9s %8s\n", "variant", "stable", "max_disp", "broken",
               "sweeps", "capped", "time");
   for (const std::string& text : variants) {
-    std::stringstream ss(text);
-    std::string kernel, depth, tol;
-    std::getline(ss, kernel, ':');
+    const std::vector<std::string> f = qs::bench::split_fields(text);
     qs::World w = sample;
     qs::SolverSettings& s = w.mutable_def().solver;
-    if (kernel == "reference")
-      s.kernel = qs::SolverKernel::reference;
-    else if (kernel == "fast")
-      s.kernel = qs::SolverKernel::fast;
-    else if (kernel == "colored")
-      s.kernel = qs::SolverKernel::colored;
-    else {
-      std::fprintf(stderr, "qs_hold_ab: unknown kernel '%s'\n", kernel.c_str());
-      return 2;
-    }
-    if (std::getline(ss, depth, ':')) s.anderson = std::atoi(depth.c_str());
-    if (std::getline(ss, tol, ':')) s.tolerance = std::atof(tol.c_str());
+    s.kernel = qs::bench::kernel_or_exit(f[0], "qs_hold_ab");
+    if (f.size() > 1) s.anderson = std::atoi(f[1].c_str());
+    if (f.size() > 2) s.tolerance = std::atof(f[2].c_str());
     const qs::prep::TrialRecord r =
         qs::prep::test_stability(w, report.cohesion_force, hold_time, 0.05);
     std::printf("%-22s %7s %10.3g %7ld %8.2f %9ld %8.1f\n", text.c_str(), r.stable ? "yes" : "no",

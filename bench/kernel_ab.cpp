@@ -14,11 +14,11 @@
 #include <cstdio>
 #include <cstdlib>
 #include <ctime>
-#include <fstream>
 #include <sstream>
 #include <string>
 #include <vector>
 
+#include "bench_util.h"
 #include "qs/world.h"
 
 namespace {
@@ -36,36 +36,20 @@ struct Variant {
 Variant parse_variant(const std::string& text) {
   Variant v;
   v.name = text;
-  std::stringstream ss(text);
-  std::string kernel, omega, threads, anderson, every;
-  std::getline(ss, kernel, ':');
-  if (std::getline(ss, omega, ':')) v.omega = std::atof(omega.c_str());
-  if (std::getline(ss, threads, ':')) v.threads = std::atoi(threads.c_str());
-  if (std::getline(ss, anderson, ':')) v.anderson = std::atoi(anderson.c_str());
-  if (std::getline(ss, every, ':')) v.every = std::atoi(every.c_str());
-  if (kernel == "reference")
-    v.kernel = qs::SolverKernel::reference;
-  else if (kernel == "colored")
-    v.kernel = qs::SolverKernel::colored;
-  else
-    v.kernel = qs::SolverKernel::fast;
+  const std::vector<std::string> f = qs::bench::split_fields(text);
+  const std::string& kernel = f[0];
+  if (f.size() > 1) v.omega = std::atof(f[1].c_str());
+  if (f.size() > 2) v.threads = std::atoi(f[2].c_str());
+  if (f.size() > 3) v.anderson = std::atoi(f[3].c_str());
+  if (f.size() > 4) v.every = std::atoi(f[4].c_str());
+  v.kernel = qs::bench::kernel_or_exit(kernel, "qs_kernel_ab");
   return v;
 }
 
-// Processor time of this process (all threads).
-double cpu_seconds() {
-  timespec t{};
-  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
-  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
-}
-
-double median(std::vector<double> x) {
-  std::sort(x.begin(), x.end());
-  const std::size_t n = x.size();
-  return n % 2 == 1 ? x[n / 2] : 0.5 * (x[n / 2 - 1] + x[n / 2]);
-}
-
 }  // namespace
+
+using qs::bench::cpu_seconds;
+using qs::bench::median;
 
 int main(int argc, char** argv) {
   if (argc < 3) {
@@ -109,13 +93,8 @@ int main(int argc, char** argv) {
   base.add_wall({qs::WallShape::half_plane, {0.0, 0.0}, {0.0, 1.0}, {}});
   base.add_wall({qs::WallShape::half_plane, {0.0, 0.0}, {1.0, 0.0}, {}});
   base.add_wall({qs::WallShape::half_plane, {40.0, 0.0}, {-1.0, 0.0}, {}});
-  std::ifstream in(argv[1]);
-  std::string line;
-  while (std::getline(in, line)) {
-    std::istringstream ls(line);
-    qs::DiscDef d;
-    if (ls >> d.position.x >> d.position.y >> d.radius) base.add_disc(d);
-  }
+  for (const qs::DiscDef& d : qs::bench::read_discs_or_exit(argv[1], "qs_kernel_ab"))
+    base.add_disc(d);
   double weight = 0.0;
   for (double m : base.model().mass)
     weight += m;

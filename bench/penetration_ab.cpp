@@ -12,11 +12,11 @@
 #include <cstdio>
 #include <cstdlib>
 #include <ctime>
-#include <sstream>
 #include <string>
 #include <vector>
 
-#include "../src/io/checkpoint.h"
+#include "bench_util.h"
+#include "io/checkpoint.h"
 #include "qs/experiments/penetration.h"
 
 namespace {
@@ -30,24 +30,11 @@ struct Variant {
 
 bool parse_variant(const std::string& text, Variant& v) {
   v.name = text;
-  std::stringstream ss(text);
-  std::string kernel, depth, every;
-  std::getline(ss, kernel, ':');
-  if (kernel == "reference")
-    v.kernel = qs::SolverKernel::reference;
-  else if (kernel == "fast")
-    v.kernel = qs::SolverKernel::fast;
-  else if (kernel == "colored")
-    v.kernel = qs::SolverKernel::colored;
-  else
-    return false;
-  if (std::getline(ss, depth, ':')) v.anderson = std::atoi(depth.c_str());
-  if (std::getline(ss, every, ':')) v.every = std::atoi(every.c_str());
-  return v.anderson >= 0 && v.anderson <= 8 && v.every >= 1;
-}
-
-double cpu_seconds() {
-  return static_cast<double>(std::clock()) / CLOCKS_PER_SEC;
+  const std::vector<std::string> f = qs::bench::split_fields(text);
+  v.kernel = qs::bench::kernel_or_exit(f[0], "qs_penetration_ab");
+  if (f.size() > 1) v.anderson = std::atoi(f[1].c_str());
+  if (f.size() > 2) v.every = std::atoi(f[2].c_str());
+  return f.size() <= 3 && v.anderson >= 0 && v.anderson <= 8 && v.every >= 1;
 }
 
 }  // namespace
@@ -92,9 +79,9 @@ int main(int argc, char** argv) {
     p.force_over_cohesion = force;
     p.max_time = max_time;
     const auto t0 = std::chrono::steady_clock::now();
-    const double c0 = cpu_seconds();
+    const double c0 = qs::bench::cpu_seconds();
     const qs::experiments::PenetrationResult r = qs::experiments::run_penetration(w, p);
-    const double cpu = cpu_seconds() - c0;
+    const double cpu = qs::bench::cpu_seconds() - c0;
     const double wall =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     char velocity[64] = "-";

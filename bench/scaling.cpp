@@ -7,7 +7,7 @@
 // the same from the process's processor time (whole step; includes the broad phase).
 //
 // usage: qs_scaling [--sizes 1000,4000,16000,64000,100000] [--steps 5] [--sweeps 50]
-//                   [--kernel fast|colored|reference] [--threads 1]
+//                   [--kernel reference|fast|colored|domains] [--threads 1]
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -17,23 +17,11 @@
 #include <string>
 #include <vector>
 
+#include "bench_util.h"
 #include "qs/world.h"
 
-namespace {
-
-// Processor time of this process (all threads): robust against waiting for a shared core.
-double cpu_seconds() {
-  timespec t{};
-  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
-  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
-}
-
-double median(std::vector<double> x) {
-  std::sort(x.begin(), x.end());
-  return x[x.size() / 2];
-}
-
-}  // namespace
+using qs::bench::cpu_seconds;
+using qs::bench::median;
 
 int main(int argc, char** argv) {
   std::string sizes = "1000,4000,16000,64000,100000", kernel = "colored";
@@ -70,9 +58,7 @@ int main(int argc, char** argv) {
     def.solver.min_sweeps = sweeps;
     def.solver.max_sweeps = sweeps;
     def.solver.threads = threads;
-    def.solver.kernel = kernel == "reference" ? qs::SolverKernel::reference
-                        : kernel == "fast"    ? qs::SolverKernel::fast
-                                              : qs::SolverKernel::colored;
+    def.solver.kernel = qs::bench::kernel_or_exit(kernel, "qs_scaling");
     qs::World world(def);
     world.add_wall({qs::WallShape::half_plane, {0.0, 0.0}, {0.0, 1.0}, {}});
     world.add_wall({qs::WallShape::half_plane, {0.0, 0.0}, {1.0, 0.0}, {}});

@@ -19,6 +19,7 @@
 #include <utility>
 #include <vector>
 
+#include "bench_util.h"
 #include "qs/world.h"
 
 int main(int argc, char** argv) {
@@ -82,40 +83,14 @@ int main(int argc, char** argv) {
   def.solver.anderson_every = static_cast<int>(every);
   def.solver.domains = static_cast<int>(domains);
   def.solver.threads = static_cast<int>(threads);
-  if (kernel == "reference")
-    def.solver.kernel = qs::SolverKernel::reference;
-  else if (kernel == "fast")
-    def.solver.kernel = qs::SolverKernel::fast;
-  else if (kernel == "colored")
-    def.solver.kernel = qs::SolverKernel::colored;
-  else if (kernel == "domains")
-    def.solver.kernel = qs::SolverKernel::domains;
-  else {
-    std::fprintf(stderr, "qs_settle2d: unknown kernel %s\n", kernel.c_str());
-    return 2;
-  }
+  def.solver.kernel = qs::bench::kernel_or_exit(kernel, "qs_settle2d");
   qs::World world(def);
   world.add_wall({qs::WallShape::half_plane, {0.0, 0.0}, {0.0, 1.0}, {}});
   world.add_wall({qs::WallShape::half_plane, {0.0, 0.0}, {1.0, 0.0}, {}});
   world.add_wall({qs::WallShape::half_plane, {40.0, 0.0}, {-1.0, 0.0}, {}});
 
-  std::ifstream in(argv[1]);
-  if (!in) {
-    std::fprintf(stderr, "qs_settle2d: cannot read %s\n", argv[1]);
-    return 1;
-  }
-  std::string line;
-  int line_no = 0;
   double radius_sum = 0.0;
-  while (std::getline(in, line)) {
-    ++line_no;
-    if (line.empty() || line[0] == '#') continue;
-    std::istringstream ls(line);
-    qs::DiscDef d;
-    if (!(ls >> d.position.x >> d.position.y >> d.radius) || d.radius <= 0.0) {
-      std::fprintf(stderr, "%s:%d: expected 'x y r' with r > 0\n", argv[1], line_no);
-      return 1;
-    }
+  for (const qs::DiscDef& d : qs::bench::read_discs_or_exit(argv[1], "qs_settle2d")) {
     radius_sum += d.radius;
     world.add_disc(d);
   }

@@ -10,8 +10,10 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <span>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "qs/broad_phase.h"
@@ -84,6 +86,12 @@ enum class SolverKernel : std::uint8_t {
   // Bit-identical for any thread count at a given `domains`.
   domains = 3,
 };
+
+// The kernels' names, indexed by their enum value, as scene files and tools spell them.
+inline constexpr std::string_view solver_kernel_names[] = {"reference", "fast", "colored",
+                                                           "domains"};
+// The kernel of that name; nullopt for any other text.
+std::optional<SolverKernel> parse_solver_kernel(std::string_view name);
 
 struct SolverSettings {
   double dt = 1e-3;         // time step (time), > 0

@@ -10,6 +10,13 @@
 #include "solver.h"
 
 namespace qs {
+
+std::optional<SolverKernel> parse_solver_kernel(std::string_view name) {
+  for (std::size_t k = 0; k < std::size(solver_kernel_names); ++k) {
+    if (name == solver_kernel_names[k]) return static_cast<SolverKernel>(k);
+  }
+  return std::nullopt;
+}
 namespace {
 
 using Clock = std::chrono::steady_clock;

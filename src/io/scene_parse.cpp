@@ -209,13 +209,10 @@ void read_solver(TableReader r, SolverSettings& s) {
   s.seed = static_cast<std::uint64_t>(r.integer("seed", static_cast<std::int64_t>(s.seed), 0,
                                                 std::numeric_limits<std::int64_t>::max()));
   s.skin = r.number("skin", s.skin, Range::non_negative());
-  static const std::string kernels[] = {"reference", "fast", "colored", "domains"};
-  const std::string kernel =
-      r.choice("kernel", kernels[static_cast<std::size_t>(s.kernel)], kernels);
-  s.kernel = kernel == "reference" ? SolverKernel::reference
-             : kernel == "fast"    ? SolverKernel::fast
-             : kernel == "colored" ? SolverKernel::colored
-                                   : SolverKernel::domains;
+  static const std::vector<std::string> kernels(std::begin(solver_kernel_names),
+                                                std::end(solver_kernel_names));
+  s.kernel = *parse_solver_kernel(
+      r.choice("kernel", solver_kernel_names[static_cast<std::size_t>(s.kernel)], kernels));
   s.anderson = static_cast<int>(r.integer("anderson", s.anderson, 0, 8));
   if (s.kernel != SolverKernel::colored) {
     if (r.has("anderson") && s.anderson > 0)
