@@ -61,7 +61,6 @@ struct Workspace {
   std::vector<FastBody> bodies;
   std::vector<std::uint32_t> order;   // fast: visit order; colored: coloured row -> input row
   std::vector<std::uint64_t> masks;   // colored: colours used per body
-  std::vector<std::uint8_t> colour;   // colored: colour of each input row
   std::vector<std::uint32_t> begin;   // colored: first coloured row of each colour (+ end)
   std::vector<std::uint32_t> blocks;  // colored: first block of each colour (+ end)
   std::vector<SweepSums> block_sums;  // colored: two buffers (sweep parity)
@@ -243,41 +242,71 @@ constexpr int max_colours = 64;                // colours tracked in a 64-bit ma
 // set of sweep orders, changes from step to step), then sorts them by colour (stable, so that
 // each colour keeps the memory order of the input). Rows that find no free colour among the 64
 // go to one last colour that a single thread sweeps in order.
-void colour_rows(std::span<const ContactRow> rows, std::size_t bodies, Rng& rng, Workspace& ws) {
-  const std::size_t n = rows.size();
-  ws.masks.assign(bodies, 0);
-  ws.colour.resize(n);
-  ws.order.resize(n);
-  for (std::uint32_t k = 0; k < n; ++k)
-    ws.order[k] = k;
-  shuffle(ws.order, rng);
+// True for a side of a row that can move: a disc (index below `discs`; the shared static slot is
+// `discs`) of finite mass or inertia (prescribed discs have neither).
+inline bool movable(std::uint32_t body, double w, double i, std::size_t discs) {
+  return body < discs && (w != 0.0 || i != 0.0);
+}
+
+// Colours the rows rows[list[i]] greedily, visiting them in a random order, and appends them to
+// `out` grouped by colour, each colour in list order (a stable counting sort); begin gets the
+// offset in `out` of each colour's first row, and its end. A row's movable bodies are its discs
+// with finite mass; rows without a free colour among the 64 go to one last group (colour 64).
+// `masks` (colours used per disc) must be zero on entry and is left zero.
+void colour_list(std::span<const ContactRow> rows, std::span<const std::uint32_t> list,
+                 std::size_t discs, Rng& rng, std::vector<std::uint64_t>& masks,
+                 std::vector<std::uint32_t>& out, std::vector<std::uint32_t>& begin) {
+  const std::size_t m = list.size();
+  thread_local std::vector<std::uint32_t> order;
+  thread_local std::vector<std::uint8_t> colour;
+  order.resize(m);
+  for (std::uint32_t i = 0; i < m; ++i)
+    order[i] = i;
+  shuffle(order, rng);
+  colour.assign(m, 0);
   int used = 0;
-  const std::size_t statics = bodies - 1;  // the shared static slot carries no conflict
-  for (const std::uint32_t k : ws.order) {
-    const ContactRow& r = rows[k];
-    const bool move_a = r.wa != 0.0 || r.ia != 0.0;
-    const bool move_b = r.wb != 0.0 || r.ib != 0.0;
-    const std::uint64_t busy =
-        (move_a ? ws.masks[r.a] : 0) | (move_b && r.b != statics ? ws.masks[r.b] : 0);
+  for (const std::uint32_t i : order) {
+    const ContactRow& r = rows[list[i]];
+    const bool ma = movable(r.a, r.wa, r.ia, discs), mb = movable(r.b, r.wb, r.ib, discs);
+    const std::uint64_t busy = (ma ? masks[r.a] : 0) | (mb ? masks[r.b] : 0);
     const int c = busy == ~std::uint64_t{0} ? max_colours : std::countr_one(busy);
-    ws.colour[k] = static_cast<std::uint8_t>(c);
+    colour[i] = static_cast<std::uint8_t>(c);
     if (c < max_colours) {
-      if (move_a) ws.masks[r.a] |= std::uint64_t{1} << c;
-      if (move_b && r.b != statics) ws.masks[r.b] |= std::uint64_t{1} << c;
+      if (ma) masks[r.a] |= std::uint64_t{1} << c;
+      if (mb) masks[r.b] |= std::uint64_t{1} << c;
     }
     used = std::max(used, c + 1);
   }
-  // Counting sort by colour.
-  ws.begin.assign(static_cast<std::size_t>(used) + 1, 0);
-  for (std::size_t k = 0; k < n; ++k)
-    ++ws.begin[ws.colour[k] + 1u];
+  for (const std::uint32_t k : list) {
+    if (rows[k].a < discs) masks[rows[k].a] = 0;
+    if (rows[k].b < discs) masks[rows[k].b] = 0;
+  }
+  const std::uint32_t base = static_cast<std::uint32_t>(out.size());
+  begin.assign(static_cast<std::size_t>(used) + 1, 0);
+  for (std::size_t i = 0; i < m; ++i)
+    ++begin[colour[i] + 1u];
   for (int c = 0; c < used; ++c)
-    ws.begin[c + 1] += ws.begin[c];
-  std::vector<std::uint32_t> next(ws.begin.begin(), ws.begin.end() - 1);
+    begin[c + 1] += begin[c];
+  for (std::uint32_t& x : begin)
+    x += base;
+  std::vector<std::uint32_t> next(begin.begin(), begin.end() - 1);
+  out.resize(base + m);
+  for (std::size_t i = 0; i < m; ++i)
+    out[next[colour[i]]++] = list[i];
+}
+
+// The coloured kernel's plan: all rows coloured (colour_list), then the blocks of each colour.
+void colour_rows(std::span<const ContactRow> rows, std::size_t bodies, Rng& rng, Workspace& ws) {
+  const std::size_t n = rows.size();
+  ws.masks.assign(bodies, 0);
+  std::vector<std::uint32_t> all(n);
   for (std::uint32_t k = 0; k < n; ++k)
-    ws.order[next[ws.colour[k]]++] = k;
-  ws.blocks.assign(static_cast<std::size_t>(used) + 1, 0);
-  for (int c = 0; c < used; ++c) {
+    all[k] = k;
+  ws.order.clear();
+  colour_list(rows, all, bodies - 1, rng, ws.masks, ws.order, ws.begin);
+  const std::size_t used = ws.begin.size() - 1;
+  ws.blocks.assign(used + 1, 0);
+  for (std::size_t c = 0; c < used; ++c) {
     const std::uint32_t size = ws.begin[c + 1] - ws.begin[c];
     ws.blocks[c + 1] = ws.blocks[c] + (size + rows_per_block - 1) / rows_per_block;
   }
@@ -726,9 +755,6 @@ void plan_domains(std::span<const ContactRow> rows, std::size_t discs, int domai
                   DomainPlan& plan) {
   const std::size_t n = rows.size();
   const std::size_t lists = static_cast<std::size_t>(domains) + 1;
-  auto movable = [&](std::uint32_t body, double w, double i) {
-    return body < discs && (w != 0.0 || i != 0.0);
-  };
   // owner[disc] = its domain: the domain of the first row (in memory order) it is the first
   // movable body of; discs that are no row's first body join the domain of the disc before.
   static thread_local std::vector<std::int32_t> owner;
@@ -738,7 +764,7 @@ void plan_domains(std::span<const ContactRow> rows, std::size_t discs, int domai
     const std::size_t k1 = n * static_cast<std::size_t>(d + 1) / static_cast<std::size_t>(domains);
     for (std::size_t k = k0; k < k1; ++k) {
       const ContactRow& r = rows[k];
-      const std::uint32_t a = movable(r.a, r.wa, r.ia) ? r.a : r.b;
+      const std::uint32_t a = movable(r.a, r.wa, r.ia, discs) ? r.a : r.b;
       if (a < discs && owner[a] < 0) owner[a] = d;
     }
   }
@@ -752,8 +778,8 @@ void plan_domains(std::span<const ContactRow> rows, std::size_t discs, int domai
   std::vector<std::vector<std::uint32_t>> list(lists);
   for (std::uint32_t k = 0; k < n; ++k) {
     const ContactRow& r = rows[k];
-    const std::int32_t da = movable(r.a, r.wa, r.ia) ? owner[r.a] : -1;
-    const std::int32_t db = movable(r.b, r.wb, r.ib) ? owner[r.b] : -1;
+    const std::int32_t da = movable(r.a, r.wa, r.ia, discs) ? owner[r.a] : -1;
+    const std::int32_t db = movable(r.b, r.wb, r.ib, discs) ? owner[r.b] : -1;
     std::int32_t d = da >= 0 ? da : db;
     if ((da >= 0 && db >= 0 && da != db) || d < 0) d = domains;  // boundary
     list[static_cast<std::size_t>(d)].push_back(k);
@@ -764,55 +790,14 @@ void plan_domains(std::span<const ContactRow> rows, std::size_t discs, int domai
     const std::uint64_t lo = rng.next_u32();
     plan.rng.emplace_back((hi << 32) | lo);
   }
-  // Greedy colouring of each list in a random order, then a stable counting sort by colour (as
-  // colour_rows); rows without a free colour among 64 share one last group.
+  // Each list coloured (colour_list) and packed after the ones before it.
   static thread_local std::vector<std::uint64_t> masks;
   masks.assign(discs, 0);
   plan.begin.resize(lists);
   plan.map.clear();
   plan.map.reserve(n);
-  std::vector<std::uint32_t> order;
-  std::vector<std::uint8_t> colour;
-  for (std::size_t l = 0; l < lists; ++l) {
-    const std::vector<std::uint32_t>& li = list[l];
-    const std::size_t m = li.size();
-    order.resize(m);
-    for (std::uint32_t i = 0; i < m; ++i)
-      order[i] = i;
-    shuffle(order, plan.rng[l]);
-    colour.assign(m, 0);
-    int used = 0;
-    for (const std::uint32_t i : order) {
-      const ContactRow& r = rows[li[i]];
-      const bool ma = movable(r.a, r.wa, r.ia), mb = movable(r.b, r.wb, r.ib);
-      const std::uint64_t busy = (ma ? masks[r.a] : 0) | (mb ? masks[r.b] : 0);
-      const int c = busy == ~std::uint64_t{0} ? max_colours : std::countr_one(busy);
-      if (c < max_colours) {
-        if (ma) masks[r.a] |= std::uint64_t{1} << c;
-        if (mb) masks[r.b] |= std::uint64_t{1} << c;
-      }
-      colour[i] = static_cast<std::uint8_t>(c);
-      used = std::max(used, c + 1);
-    }
-    for (const std::uint32_t k : li) {
-      const ContactRow& r = rows[k];
-      if (r.a < discs) masks[r.a] = 0;
-      if (r.b < discs) masks[r.b] = 0;
-    }
-    std::vector<std::uint32_t>& begin = plan.begin[l];
-    begin.assign(static_cast<std::size_t>(used) + 1, 0);
-    for (std::size_t i = 0; i < m; ++i)
-      ++begin[colour[i] + 1u];
-    for (int c = 0; c < used; ++c)
-      begin[c + 1] += begin[c];
-    std::vector<std::uint32_t> next(begin.begin(), begin.end() - 1);
-    const std::uint32_t base = static_cast<std::uint32_t>(plan.map.size());
-    plan.map.resize(base + m);
-    for (std::size_t i = 0; i < m; ++i)
-      plan.map[base + next[colour[i]]++] = li[i];
-    for (std::uint32_t& x : begin)
-      x += base;
-  }
+  for (std::size_t l = 0; l < lists; ++l)
+    colour_list(rows, list[l], discs, plan.rng[l], masks, plan.map, plan.begin[l]);
   plan.sums.assign(2 * lists, SweepSums{});
 }
 
