@@ -12,21 +12,7 @@ namespace {
 // Periodic in x, so that no frictional side wall shares the load: then statics fixes the floor
 // force at the weight, whatever frictional history the pile has.
 TEST(Pile, FloorCarriesTheWeightAndOverlapStaysSmall) {
-  WorldDef def;
-  def.solver.dt = 0.01;
-  def.solver.tolerance = 1e-4;
-  def.solver.min_sweeps = 1;
-  def.periodic_x = true;
-  def.x_min = 0.0;
-  def.x_max = 13.0;
-  World world(def);
-  test::fill_box(world, 240, 13.0, 5, 0.4, 0.6, false);
-  for (int s = 0; s < 2500; ++s)
-    world.step();
-  // Tighten the tolerance for the measurement: static forces need a converged solve.
-  world.mutable_def().solver.tolerance = 1e-8;
-  for (int s = 0; s < 20; ++s)
-    world.step();
+  const World world = test::settled_periodic_pile(SolverSettings{});
   const double weight = test::total_weight(world);
   const auto loads = world.wall_loads();
   EXPECT_NEAR(-loads[0].force.y / weight, 1.0, 1e-3);

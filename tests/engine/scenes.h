@@ -47,4 +47,27 @@ inline double total_weight(const World& world) {
   return w;
 }
 
+// 240 discs settled for 25 time units in a periodic box 13 wide (no frictional side wall shares
+// the load, so statics fixes the floor force at the weight), then 20 steps at eps = 1e-8: static
+// forces need a converged solve. `solver` gives the kernel and its settings; dt, tolerance and
+// min_sweeps are set here.
+inline World settled_periodic_pile(SolverSettings solver) {
+  WorldDef def;
+  solver.dt = 0.01;
+  solver.tolerance = 1e-4;
+  solver.min_sweeps = 1;
+  def.solver = solver;
+  def.periodic_x = true;
+  def.x_min = 0.0;
+  def.x_max = 13.0;
+  World world(def);
+  fill_box(world, 240, 13.0, 5, 0.4, 0.6, false);
+  for (int s = 0; s < 2500; ++s)
+    world.step();
+  world.mutable_def().solver.tolerance = 1e-8;
+  for (int s = 0; s < 20; ++s)
+    world.step();
+  return world;
+}
+
 }  // namespace qs::test

@@ -113,55 +113,32 @@ TEST(SolverKernel, AllKernelsSolveOneStepToTheSameAnswer) {
   }
 }
 
-// Colouring, with and without Anderson mixing, keeps the physics of a settling pile: the floor of
-// a periodic pile carries its weight (the test of pile_test.cpp, with the coloured kernel on one
-// thread; the thread count cannot change the result, see below).
-class ColouredPile : public testing::TestWithParam<int> {};
+// Every faster kernel keeps the physics of a settling pile: the floor of a periodic pile carries
+// its weight within 1e-3 and the overlap stays below the documented 1 % of the mean radius (the
+// test of pile_test.cpp, which runs the default kernel).
+struct PileCase {
+  SolverKernel kernel;
+  int anderson;
+  int threads;
+};
 
-TEST_P(ColouredPile, SettlesOntoItsWeight) {
-  WorldDef def;
-  def.solver.dt = 0.01;
-  def.solver.tolerance = 1e-4;
-  def.solver.min_sweeps = 1;
-  def.solver.kernel = SolverKernel::colored;
-  def.solver.anderson = GetParam();
-  def.periodic_x = true;
-  def.x_max = 13.0;
-  World world(def);
-  test::fill_box(world, 240, 13.0, 5, 0.4, 0.6, false);
-  for (int s = 0; s < 2500; ++s)
-    world.step();
-  world.mutable_def().solver.tolerance = 1e-8;
-  for (int s = 0; s < 20; ++s)
-    world.step();
+class KernelPile : public testing::TestWithParam<PileCase> {};
+
+TEST_P(KernelPile, SettlesOntoItsWeight) {
+  SolverSettings s;
+  s.kernel = GetParam().kernel;
+  s.anderson = GetParam().anderson;
+  s.threads = GetParam().threads;
+  const World world = test::settled_periodic_pile(s);
   const double weight = test::total_weight(world);
   EXPECT_NEAR(-world.wall_loads()[0].force.y / weight, 1.0, 1e-3);
   EXPECT_LT(max_overlap(world.model(), world.state()), 0.01 * 0.5);
 }
 
-INSTANTIATE_TEST_SUITE_P(AndersonDepth, ColouredPile, testing::Values(0, 3));
-
-// The same for domain-wise Gauss-Seidel, on two threads.
-TEST(SolverKernel, DomainKernelSettlesAPileOntoItsWeight) {
-  WorldDef def;
-  def.solver.dt = 0.01;
-  def.solver.tolerance = 1e-4;
-  def.solver.min_sweeps = 1;
-  def.solver.kernel = SolverKernel::domains;
-  def.solver.threads = 2;
-  def.periodic_x = true;
-  def.x_max = 13.0;
-  World world(def);
-  test::fill_box(world, 240, 13.0, 5, 0.4, 0.6, false);
-  for (int s = 0; s < 2500; ++s)
-    world.step();
-  world.mutable_def().solver.tolerance = 1e-8;
-  for (int s = 0; s < 20; ++s)
-    world.step();
-  const double weight = test::total_weight(world);
-  EXPECT_NEAR(-world.wall_loads()[0].force.y / weight, 1.0, 1e-3);
-  EXPECT_LT(max_overlap(world.model(), world.state()), 0.01 * 0.5);
-}
+INSTANTIATE_TEST_SUITE_P(Kernels, KernelPile,
+                         testing::Values(PileCase{SolverKernel::colored, 0, 1},
+                                         PileCase{SolverKernel::colored, 3, 1},
+                                         PileCase{SolverKernel::domains, 0, 2}));
 
 // Anderson mixing (an option, docs/theory.md section 4.1, docs/decisions/0008) cuts the sweeps
 // to the same tolerance on a pile still settling. A 600-disc pile, about 30 layers, in a
@@ -200,25 +177,32 @@ TEST(SolverKernel, AndersonMixingCutsTheSweeps) {
   EXPECT_LT(max_velocity_difference(a, b), 1e-3);
 }
 
+// The state hash after 300 steps of 600 cohesive discs with rolling friction falling into a box
+// (seed `seed`), solved with `solver` (dt 0.01 is set here).
+std::uint64_t hash_after_cohesive_fall(SolverSettings solver, std::uint64_t seed) {
+  WorldDef def;
+  solver.dt = 0.01;
+  def.solver = solver;
+  def.material.rolling_friction = 0.05;
+  def.material.cohesion_force = 0.2;
+  def.material.cohesion_range = 0.02;
+  World world(def);
+  test::fill_box(world, 600, 20.0, seed);
+  for (int s = 0; s < 300; ++s)
+    world.step();
+  return hash_state(world.state());
+}
+
 // Rows of one colour share no movable body, and the residual is summed per fixed block, so the
 // coloured kernel gives the same bits for any number of threads.
 TEST(SolverKernel, ColouredKernelIsBitIdenticalForAnyThreadCount) {
   auto run = [](int threads) {
-    WorldDef def;
-    def.solver.dt = 0.01;
-    def.solver.tolerance = 1e-5;
-    def.solver.kernel = SolverKernel::colored;
-    def.solver.anderson = 0;
-    def.solver.threads = threads;
-    def.solver.relaxation = 1.2;
-    def.material.rolling_friction = 0.05;
-    def.material.cohesion_force = 0.2;
-    def.material.cohesion_range = 0.02;
-    World world(def);
-    test::fill_box(world, 600, 20.0, 11);
-    for (int s = 0; s < 300; ++s)
-      world.step();
-    return hash_state(world.state());
+    SolverSettings s;
+    s.tolerance = 1e-5;
+    s.kernel = SolverKernel::colored;
+    s.threads = threads;
+    s.relaxation = 1.2;
+    return hash_after_cohesive_fall(s, 11);
   };
   const std::uint64_t one = run(1);
   EXPECT_EQ(one, run(2));
@@ -229,20 +213,12 @@ TEST(SolverKernel, ColouredKernelIsBitIdenticalForAnyThreadCount) {
 // number of domains, any thread count gives the same bits; another domain count another order.
 TEST(SolverKernel, DomainKernelIsBitIdenticalForAnyThreadCount) {
   auto run = [](int domains, int threads) {
-    WorldDef def;
-    def.solver.dt = 0.01;
-    def.solver.tolerance = 1e-4;
-    def.solver.kernel = SolverKernel::domains;
-    def.solver.domains = domains;
-    def.solver.threads = threads;
-    def.material.rolling_friction = 0.05;
-    def.material.cohesion_force = 0.2;
-    def.material.cohesion_range = 0.02;
-    World world(def);
-    test::fill_box(world, 600, 20.0, 11);
-    for (int s = 0; s < 300; ++s)
-      world.step();
-    return hash_state(world.state());
+    SolverSettings s;
+    s.tolerance = 1e-4;
+    s.kernel = SolverKernel::domains;
+    s.domains = domains;
+    s.threads = threads;
+    return hash_after_cohesive_fall(s, 11);
   };
   const std::uint64_t two = run(2, 1);
   EXPECT_EQ(two, run(2, 2));
@@ -256,20 +232,12 @@ TEST(SolverKernel, DomainKernelIsBitIdenticalForAnyThreadCount) {
 // With Anderson mixing the solve runs on one thread whatever `threads` says: same bits.
 TEST(SolverKernel, AndersonMixingIgnoresTheThreadCount) {
   auto run = [](int threads) {
-    WorldDef def;
-    def.solver.dt = 0.01;
-    def.solver.tolerance = 1e-5;
-    def.solver.kernel = SolverKernel::colored;
-    def.solver.anderson = 3;
-    def.solver.threads = threads;
-    def.material.rolling_friction = 0.05;
-    def.material.cohesion_force = 0.2;
-    def.material.cohesion_range = 0.02;
-    World world(def);
-    test::fill_box(world, 600, 20.0, 13);
-    for (int s = 0; s < 300; ++s)
-      world.step();
-    return hash_state(world.state());
+    SolverSettings s;
+    s.tolerance = 1e-5;
+    s.kernel = SolverKernel::colored;
+    s.anderson = 3;
+    s.threads = threads;
+    return hash_after_cohesive_fall(s, 13);
   };
   EXPECT_EQ(run(1), run(2));
 }
