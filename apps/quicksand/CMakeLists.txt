@@ -2,6 +2,7 @@
 add_library(quicksand_app
   args.cpp
   check_command.cpp
+  child_process.cpp
   help.cpp
   progress.cpp
   resume_command.cpp

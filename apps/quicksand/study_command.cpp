@@ -5,11 +5,11 @@
 // all cores) and, under mpirun, across ranks; resumes where a killed study stopped; then analyses
 // (report/summary.json and figure tables) and draws the figures and report/index.html.
 #include <cstdio>
-#include <cstdlib>
 #include <filesystem>
 #include <thread>
 
 #include "args.h"
+#include "child_process.h"
 #include "commands.h"
 #include "io/error.h"
 #include "io/files.h"
@@ -87,11 +87,11 @@ int write_study_report(const fs::path& out, const qs::study::StudySpec& spec, in
     fs::copy_file(first / name, report / name, fs::copy_options::overwrite_existing, ec);
   }
   // Figures and index.html: matplotlib from Debian, by /usr/bin/python3 (docs/decisions/0007).
+  // The arguments go to the child as they are (no shell), so any folder name is safe.
   const fs::path script = fs::path(QS_SOURCE_DIR) / "scripts" / "plot_study.py";
-  const std::string command = "/usr/bin/python3 '" + script.string() + "' '" + report.string() +
-                              "'" + (quiet ? " >/dev/null" : "");
-  if (std::system(command.c_str()) != 0) {
-    print_error("the figures could not be drawn (" + command + ")");
+  const ChildResult plot = run_child({"/usr/bin/python3", script.string(), report.string()}, quiet);
+  if (plot.exit_status != 0) {
+    print_error("the figures could not be drawn: " + plot.error);
     return exit_failure;
   }
   if (!quiet) std::fprintf(stderr, "study: report in %s\n", (report / "index.html").c_str());

@@ -8,3 +8,6 @@ target_compile_definitions(qs_apps_tests PRIVATE QS_SOURCE_DIR="${PROJECT_SOURCE
 target_link_libraries(qs_apps_tests PRIVATE GTest::gtest_main)
 add_dependencies(qs_apps_tests quicksand)
 gtest_discover_tests(qs_apps_tests DISCOVERY_TIMEOUT 60)
+add_test(NAME HostileStudyPath
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/hostile_study_path_test.sh $<TARGET_FILE:quicksand>
+          ${PROJECT_SOURCE_DIR}/tests/study/tiny_study.toml)
