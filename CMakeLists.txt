@@ -64,22 +64,11 @@ add_library(qs_experiments
 target_link_libraries(qs_experiments PUBLIC qs_engine)
 
 add_subdirectory(src/io)
-add_subdirectory(apps/quicksand)
-# The study's analysis and report tables (docs/analysis.md); standard library only.
+# The study's analysis and report tables (docs/analysis.md), and its runner (docs/study.md).
+add_subdirectory(src/analysis)
 add_subdirectory(src/study)
+add_subdirectory(apps/quicksand)
 add_subdirectory(apps/qs_analyze)
-# The study's runner: independent tasks on local cores and, optionally, MPI ranks.
-option(QS_MPI "Build the study runner with MPI (Debian's libopenmpi-dev)" OFF)
-add_library(qs_sweep src/study/sweep.cpp src/study/ranks.cpp)
-target_include_directories(qs_sweep PUBLIC include)
-target_link_libraries(qs_sweep PUBLIC Threads::Threads)
-if(QS_MPI)
-  find_package(MPI REQUIRED COMPONENTS CXX)
-  target_link_libraries(qs_sweep PUBLIC MPI::MPI_CXX)
-  target_compile_definitions(qs_sweep PRIVATE QS_WITH_MPI)
-endif()
-add_library(qs_study_runner src/study/study.cpp)
-target_link_libraries(qs_study_runner PUBLIC qs_sweep qs_experiments qs_io)
 
 if(QS_BUILD_TESTS)
   enable_testing()

@@ -28,9 +28,6 @@ target_link_libraries(qs_living_quicksand_tests PRIVATE qs_experiments GTest::gt
 add_test(NAME qs_living_quicksand_tests COMMAND qs_living_quicksand_tests)
 
 add_subdirectory(io)
-add_subdirectory(apps)
+add_subdirectory(analysis)
 add_subdirectory(study)
-
-add_executable(qs_sweep_tests study/sweep_test.cpp)
-target_link_libraries(qs_sweep_tests PRIVATE qs_sweep GTest::gtest_main)
-gtest_discover_tests(qs_sweep_tests DISCOVERY_TIMEOUT 60)
+add_subdirectory(apps)

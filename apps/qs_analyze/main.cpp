@@ -11,8 +11,8 @@
 #include <string>
 #include <vector>
 
-#include "study/report.h"
-#include "study/runs_table.h"
+#include "analysis/report.h"
+#include "analysis/runs_table.h"
 
 namespace {
 
@@ -52,7 +52,7 @@ struct Arguments {
   fs::path out;
   std::optional<fs::path> samples;
   std::optional<fs::path> parameters;
-  qs::study::ReportOptions options;
+  qs::analysis::ReportOptions options;
   bool quiet = false;
 };
 
@@ -102,10 +102,10 @@ Arguments parse_arguments(int argc, char** argv) {
   return a;
 }
 
-void print_summary(const qs::study::StudyReport& r) {
+void print_summary(const qs::analysis::StudyReport& r) {
   std::printf("qs_analyze: %zu runs, %zu densities; Fig. 3 density '%s'\n", r.runs,
               r.densities.size(), r.reference_label.c_str());
-  for (const qs::study::DensityReport& d : r.densities) {
+  for (const qs::analysis::DensityReport& d : r.densities) {
     std::printf("  %-12s nu = %.4f  ", d.label.c_str(), d.volume_fraction.mean);
     if (d.power_law) {
       std::printf("F_thr/F_c = %.4f +- %.4f  theta = %.4f +- %.4f", d.power_law->best.threshold,
@@ -129,17 +129,18 @@ void print_summary(const qs::study::StudyReport& r) {
 int main(int argc, char** argv) {
   try {
     Arguments a = parse_arguments(argc, argv);
-    const std::vector<qs::study::RunRecord> runs = qs::study::read_runs_csv(a.runs);
-    std::vector<qs::study::SampleRecord> samples;
+    const std::vector<qs::analysis::RunRecord> runs = qs::analysis::read_runs_csv(a.runs);
+    std::vector<qs::analysis::SampleRecord> samples;
     a.options.runs_source = a.runs.string();
     if (a.samples) {
-      samples = qs::study::read_samples_csv(*a.samples);
+      samples = qs::analysis::read_samples_csv(*a.samples);
       a.options.samples_source = a.samples->string();
     }
-    std::optional<std::span<const qs::study::SampleRecord>> sample_span;
-    if (a.samples) sample_span = std::span<const qs::study::SampleRecord>(samples);
-    const qs::study::StudyReport report = qs::study::analyze_study(runs, sample_span, a.options);
-    qs::study::write_report(report, a.out);
+    std::optional<std::span<const qs::analysis::SampleRecord>> sample_span;
+    if (a.samples) sample_span = std::span<const qs::analysis::SampleRecord>(samples);
+    const qs::analysis::StudyReport report =
+        qs::analysis::analyze_study(runs, sample_span, a.options);
+    qs::analysis::write_report(report, a.out);
     if (a.parameters) {
       const fs::path target = a.out / "parameters.json";
       if (!fs::exists(target) || !fs::equivalent(*a.parameters, target)) {

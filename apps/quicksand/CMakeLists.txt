@@ -15,7 +15,7 @@ add_library(quicksand_app
 )
 target_include_directories(quicksand_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
                                                 ${CMAKE_CURRENT_BINARY_DIR})
-target_link_libraries(quicksand_app PUBLIC qs_io qs_study_runner qs_study)
+target_link_libraries(quicksand_app PUBLIC qs_io qs_study qs_analysis)
 # scripts/plot_study.py is found in the source tree the binary was built from.
 target_compile_definitions(quicksand_app PRIVATE QS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 

@@ -8,6 +8,8 @@
 #include <filesystem>
 #include <thread>
 
+#include "analysis/report.h"
+#include "analysis/runs_table.h"
 #include "args.h"
 #include "child_process.h"
 #include "commands.h"
@@ -15,8 +17,6 @@
 #include "io/files.h"
 #include "io/text.h"
 #include "progress.h"
-#include "study/report.h"
-#include "study/runs_table.h"
 #include "study_presets.h"
 #include "study_spec.h"
 
@@ -73,13 +73,13 @@ int write_study_report(const fs::path& out, const qs::study::StudySpec& spec, in
   const fs::path report = out / "report";
   fs::create_directories(report);
   qs::io::write_file_atomic(report / "parameters.json", parameters_json(spec, jobs, ranks));
-  const std::vector<qs::study::RunRecord> runs = qs::study::read_runs_csv(out / "runs.csv");
-  const std::vector<qs::study::SampleRecord> samples =
-      qs::study::read_samples_csv(out / "samples.csv");
-  qs::study::ReportOptions options;
-  const qs::study::StudyReport r =
-      qs::study::analyze_study(runs, std::span<const qs::study::SampleRecord>(samples), options);
-  qs::study::write_report(r, report);
+  const std::vector<qs::analysis::RunRecord> runs = qs::analysis::read_runs_csv(out / "runs.csv");
+  const std::vector<qs::analysis::SampleRecord> samples =
+      qs::analysis::read_samples_csv(out / "samples.csv");
+  qs::analysis::ReportOptions options;
+  const qs::analysis::StudyReport r = qs::analysis::analyze_study(
+      runs, std::span<const qs::analysis::SampleRecord>(samples), options);
+  qs::analysis::write_report(r, report);
   // Fig. 1: the first seed's maximal structure and the same with every loose end removed.
   const fs::path first = qs::study::sample_folder(out, spec.prepare.deposition.seed);
   for (const char* name : {"fig1a.png", "fig1b.png"}) {

@@ -7,9 +7,9 @@
 #include <numbers>
 #include <vector>
 
-#include "study/analysis.h"
+#include "analysis/analysis.h"
 
-namespace qs::study::testing {
+namespace qs::analysis::testing {
 
 class Noise {
  public:
@@ -49,4 +49,4 @@ inline std::vector<ForceSpeed> power_law_points(const std::vector<double>& force
   return points;
 }
 
-}  // namespace qs::study::testing
+}  // namespace qs::analysis::testing

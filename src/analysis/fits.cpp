@@ -7,9 +7,9 @@
 #include <string>
 #include <vector>
 
-#include "study/analysis.h"
+#include "analysis/analysis.h"
 
-namespace qs::study {
+namespace qs::analysis {
 
 namespace {
 
@@ -322,4 +322,4 @@ std::vector<ForceSpeed> plateau_points(std::span<const ForceGroup> groups,
   return points;
 }
 
-}  // namespace qs::study
+}  // namespace qs::analysis

@@ -1,5 +1,5 @@
 // Averages, grouping, depth curves and the collapse measure (docs/analysis.md sections 1-2).
-#include "study/analysis.h"
+#include "analysis/analysis.h"
 
 #include <gtest/gtest.h>
 
@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-namespace qs::study {
+namespace qs::analysis {
 namespace {
 
 TEST(ProbableError, IsThePopulationSigmaOverRootNMinusOne) {
@@ -172,4 +172,4 @@ TEST(Curves, InterpolateAndDepthThreshold) {
 }
 
 }  // namespace
-}  // namespace qs::study
+}  // namespace qs::analysis

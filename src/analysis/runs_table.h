@@ -9,9 +9,9 @@
 #include <string_view>
 #include <vector>
 
-#include "study/analysis.h"
+#include "analysis/analysis.h"
 
-namespace qs::study {
+namespace qs::analysis {
 
 // Thrown for a table that cannot be read: the message names the file (or "<text>"), the line and
 // the column.
@@ -63,4 +63,4 @@ std::vector<SampleRecord> read_samples_csv(const std::filesystem::path& path);
 // The part of a record the analysis uses.
 RunResult to_run_result(const RunRecord& record);
 
-}  // namespace qs::study
+}  // namespace qs::analysis

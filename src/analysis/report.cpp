@@ -1,5 +1,5 @@
 // analyze_study and the report files (docs/analysis.md section 5).
-#include "study/report.h"
+#include "analysis/report.h"
 
 #include <algorithm>
 #include <charconv>
@@ -11,7 +11,7 @@
 #include <stdexcept>
 #include <system_error>
 
-namespace qs::study {
+namespace qs::analysis {
 
 namespace {
 
@@ -523,4 +523,4 @@ void write_report(const StudyReport& report, const fs::path& folder) {
   write_text(folder / "summary.json", summary_json(report));
 }
 
-}  // namespace qs::study
+}  // namespace qs::analysis

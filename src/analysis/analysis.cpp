@@ -1,6 +1,6 @@
 // Averages, grouping, depth curves and their collapse (docs/analysis.md sections 1-2). The fits
 // are in fits.cpp.
-#include "study/analysis.h"
+#include "analysis/analysis.h"
 
 #include <algorithm>
 #include <cmath>
@@ -9,7 +9,7 @@
 #include <string>
 #include <utility>
 
-namespace qs::study {
+namespace qs::analysis {
 
 namespace {
 
@@ -248,4 +248,4 @@ std::optional<double> depth_threshold(const Curve& curve, double level) {
   return std::nullopt;
 }
 
-}  // namespace qs::study
+}  // namespace qs::analysis

@@ -5,10 +5,10 @@
 #include <cmath>
 #include <vector>
 
-#include "study/analysis.h"
+#include "analysis/analysis.h"
 #include "synthetic.h"
 
-namespace qs::study {
+namespace qs::analysis {
 namespace {
 
 using testing::evenly_spaced;
@@ -243,4 +243,4 @@ TEST(PlateauPoints, KeepForcesWhereEnoughRunsHadAPlateau) {
 }
 
 }  // namespace
-}  // namespace qs::study
+}  // namespace qs::analysis

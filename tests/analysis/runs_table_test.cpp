@@ -1,5 +1,5 @@
 // runs.csv and samples.csv reading, and analyze_study / write_report on a small table.
-#include "study/runs_table.h"
+#include "analysis/runs_table.h"
 
 #include <gtest/gtest.h>
 
@@ -10,9 +10,9 @@
 #include <sstream>
 #include <string>
 
-#include "study/report.h"
+#include "analysis/report.h"
 
-namespace qs::study {
+namespace qs::analysis {
 namespace {
 
 const std::string header =
@@ -193,4 +193,4 @@ TEST(Report, MissingPlateausBecomeNotesNotFailures) {
 }
 
 }  // namespace
-}  // namespace qs::study
+}  // namespace qs::analysis

@@ -9,10 +9,10 @@
 #include <string>
 #include <vector>
 
-#include "study/analysis.h"
-#include "study/runs_table.h"
+#include "analysis/analysis.h"
+#include "analysis/runs_table.h"
 
-namespace qs::study {
+namespace qs::analysis {
 
 struct ReportOptions {
   // Fig. 3 is drawn for the density whose target volume fraction is closest to this [QS11].
@@ -91,4 +91,4 @@ void write_report(const StudyReport& report, const std::filesystem::path& folder
 // The text of summary.json (docs/analysis.md section 5.3).
 std::string summary_json(const StudyReport& report);
 
-}  // namespace qs::study
+}  // namespace qs::analysis

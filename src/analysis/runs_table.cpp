@@ -1,5 +1,5 @@
 // CSV reading for runs.csv and samples.csv (docs/analysis.md section 5).
-#include "study/runs_table.h"
+#include "analysis/runs_table.h"
 
 #include <charconv>
 #include <cmath>
@@ -8,7 +8,7 @@
 #include <set>
 #include <sstream>
 
-namespace qs::study {
+namespace qs::analysis {
 
 namespace {
 
@@ -227,4 +227,4 @@ RunResult to_run_result(const RunRecord& record) {
   return r;
 }
 
-}  // namespace qs::study
+}  // namespace qs::analysis

@@ -12,7 +12,7 @@
 #include <string>
 #include <vector>
 
-namespace qs::study {
+namespace qs::analysis {
 
 class AnalysisError : public std::runtime_error {
  public:
@@ -211,4 +211,4 @@ struct LinearFit {
 LinearFit fit_linear_least_squares(std::span<const double> design, std::size_t parameters,
                                    std::span<const double> y);
 
-}  // namespace qs::study
+}  // namespace qs::analysis
