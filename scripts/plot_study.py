@@ -47,6 +47,20 @@ PAPER_THRESHOLD = 0.42  # F_thr / F_c at nu = 0.432
 PAPER_EXPONENTS = [(0.43, 0.50, 0.02), (0.40, 0.49, 0.02), (0.35, 0.50, 0.02)]
 # A density of ours stands for a paper density when their nu differ by at most this.
 DENSITY_MATCH = 0.015
+# summary.json writes a number it does not have (an error of one run, a non-finite result) as null
+# (docs/analysis.md section 5.3). Here such a number becomes NaN, which fmt() prints as "—" and
+# every comparison leaves false; a fit or a range that could not be made stays None.
+OPTIONAL_OBJECTS = {"power_law", "parabola_free", "parabola_fixed", "samples", "samples_csv"}
+
+
+def numbers_from_null(value, key=None):
+    if isinstance(value, dict):
+        return {k: numbers_from_null(v, k) for k, v in value.items()}
+    if isinstance(value, list):
+        return [numbers_from_null(v, key) for v in value]
+    if value is None and key not in OPTIONAL_OBJECTS:
+        return float("nan")
+    return value
 
 
 class Report:
@@ -58,7 +72,7 @@ class Report:
         if not os.path.exists(path):
             sys.exit("plot_study.py: %s not found; run qs_analyze RUNS.csv --out %s first" % (path, folder))
         with open(path) as f:
-            self.summary = json.load(f)
+            self.summary = numbers_from_null(json.load(f))
         self.depth = self.table("fig2_depth.csv")
         self.collapse = self.table("fig2_collapse.csv")
         self.velocity = self.table("fig3_force_velocity.csv")
@@ -287,10 +301,14 @@ def figure4(rep):
 # -------------------------------------------------------------------------------- comparisons
 
 
+def missing(x):
+    return x is None or (isinstance(x, float) and math.isnan(x))
+
+
 def fmt(x, err=None, digits=3):
-    if x is None or (isinstance(x, float) and math.isnan(x)):
+    if missing(x):
         return "—"
-    if err is None:
+    if missing(err):
         return "%.*f" % (digits, x)
     return "%.*f ± %.*f" % (digits, x, digits, err)
 
