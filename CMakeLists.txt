@@ -63,6 +63,7 @@ add_library(qs_experiments
 )
 target_link_libraries(qs_experiments PUBLIC qs_engine)
 
+add_subdirectory(src/text)
 add_subdirectory(src/io)
 # The study's analysis and report tables (docs/analysis.md), and its runner (docs/study.md).
 add_subdirectory(src/analysis)

@@ -8,6 +8,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   clang libclang-rt-14-dev clang-format
   libtomlplusplus-dev libcairo2-dev
+  nlohmann-json3-dev                # the one JSON writer, header-only (decision 0009)
   python3-matplotlib python3-numpy  # the study's figures, run by /usr/bin/python3 (decision 0007)
   libopenmpi-dev openmpi-bin        # the optional MPI study runner (-DQS_MPI=ON), tested in CI
 )

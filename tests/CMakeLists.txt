@@ -27,6 +27,7 @@ target_link_libraries(qs_living_quicksand_tests PRIVATE qs_experiments GTest::gt
 # One process: the smoke tests share a small prepared sample and one deep penetration.
 add_test(NAME qs_living_quicksand_tests COMMAND qs_living_quicksand_tests)
 
+add_subdirectory(text)
 add_subdirectory(io)
 add_subdirectory(analysis)
 add_subdirectory(study)

@@ -3,7 +3,7 @@
 #include <algorithm>
 
 #include "io/error.h"
-#include "io/text.h"
+#include "text/numbers.h"
 
 namespace quicksand {
 
@@ -56,21 +56,21 @@ Args parse_args(const std::vector<std::string>& args, const std::string& command
       if (value.empty()) throw InputError(who + ": --out needs a folder name");
       out.out = value;
     } else if (arg == "--kill-after-step") {
-      const std::optional<std::int64_t> n = qs::io::parse_int(value);
+      const std::optional<std::int64_t> n = qs::text::parse_int(value);
       if (!n || *n < 0) {
         throw InputError(who + ": --kill-after-step expects a step number >= 0, got '" + value +
                          "'");
       }
       out.kill_after_step = static_cast<std::uint64_t>(*n);
     } else if (arg == "--seeds" || arg == "--jobs") {
-      const std::optional<std::int64_t> n = qs::io::parse_int(value);
+      const std::optional<std::int64_t> n = qs::text::parse_int(value);
       if (!n || *n < 1 || *n > 100000) {
         throw InputError(who + ": " + arg + " expects an integer in [1, 100000], got '" + value +
                          "'");
       }
       (arg == "--seeds" ? out.seeds : out.jobs) = static_cast<int>(*n);
     } else if (arg == "--kill-after-tasks") {
-      const std::optional<std::int64_t> n = qs::io::parse_int(value);
+      const std::optional<std::int64_t> n = qs::text::parse_int(value);
       if (!n || *n < 0 || *n > 1000000) {
         throw InputError(who + ": --kill-after-tasks expects a count >= 0, got '" + value + "'");
       }

@@ -17,10 +17,11 @@
 #include "commands.h"
 #include "io/checkpoint.h"
 #include "io/error.h"
-#include "io/files.h"
 #include "io/image.h"
-#include "io/text.h"
 #include "prepare_spec.h"
+#include "text/csv.h"
+#include "text/files.h"
+#include "text/json.h"
 
 namespace quicksand {
 namespace fs = std::filesystem;
@@ -38,42 +39,31 @@ struct SeedResult {
   std::string error;
 };
 
-void append_field(std::string& j, const char* key, double v, bool last = false) {
-  j += "  \"";
-  j += key;
-  j += "\": ";
-  qs::io::append_number(j, v);
-  j += last ? "\n" : ",\n";
-}
-
-std::string summary_json(const PrepareSpec& spec, const SeedResult& r) {
+qs::text::Json summary_json(const PrepareSpec& spec, const SeedResult& r) {
   const qs::prep::PrepareReport& rep = r.report;
-  std::string j = "{\n";
-  j += "  \"prep_file\": \"" + qs::io::json_escape(spec.file.string()) + "\",\n";
-  append_field(j, "seed", static_cast<double>(r.seed));
-  append_field(j, "particles", rep.final_particles);
-  append_field(j, "particles_deposited", rep.grains_deposited);
-  append_field(j, "removed", rep.removed);
-  append_field(j, "volume_fraction", rep.final.bulk);
-  append_field(j, "volume_fraction_whole", rep.final.whole);
-  append_field(j, "volume_fraction_before_removal", rep.settled.bulk);
-  append_field(j, "volume_fraction_before_removal_whole", rep.settled.whole);
-  append_field(j, "volume_fraction_minimal", r.nu_min);
-  append_field(j, "volume_fraction_deposit", rep.deposit.bulk);
-  append_field(j, "surface_height", rep.final.surface_height);
-  append_field(j, "bond_number", rep.bond_number);
-  append_field(j, "cohesive_force", rep.cohesion_force);
-  append_field(j, "settle_bond_number", spec.params.settle_bond_number);
-  append_field(j, "mean_grain_weight", rep.mean_grain_weight);
-  append_field(j, "stability_trials", static_cast<double>(rep.trials.size()));
-  append_field(j, "stable_after_removal", rep.stable_after_removal ? 1 : 0);
-  append_field(j, "check_max_displacement", rep.check.max_displacement);
-  append_field(j, "settled", rep.settle.settled ? 1 : 0);
-  append_field(j, "seconds_settle", rep.seconds_settle);
-  append_field(j, "seconds_tune", rep.seconds_tune);
-  append_field(j, "seconds_total", rep.seconds_total, true);
-  j += "}\n";
-  return j;
+  return {{"prep_file", spec.file.string()},
+          {"seed", r.seed},
+          {"particles", rep.final_particles},
+          {"particles_deposited", rep.grains_deposited},
+          {"removed", rep.removed},
+          {"volume_fraction", rep.final.bulk},
+          {"volume_fraction_whole", rep.final.whole},
+          {"volume_fraction_before_removal", rep.settled.bulk},
+          {"volume_fraction_before_removal_whole", rep.settled.whole},
+          {"volume_fraction_minimal", r.nu_min},
+          {"volume_fraction_deposit", rep.deposit.bulk},
+          {"surface_height", rep.final.surface_height},
+          {"bond_number", rep.bond_number},
+          {"cohesive_force", rep.cohesion_force},
+          {"settle_bond_number", spec.params.settle_bond_number},
+          {"mean_grain_weight", rep.mean_grain_weight},
+          {"stability_trials", rep.trials.size()},
+          {"stable_after_removal", rep.stable_after_removal},
+          {"check_max_displacement", rep.check.max_displacement},
+          {"settled", rep.settle.settled},
+          {"seconds_settle", rep.seconds_settle},
+          {"seconds_tune", rep.seconds_tune},
+          {"seconds_total", rep.seconds_total}};
 }
 
 void write_sample(const fs::path& dir, const PrepareSpec& spec, const qs::World& world) {
@@ -110,7 +100,7 @@ SeedResult prepare_one(const PrepareSpec& spec, std::uint64_t seed, const fs::pa
   r.report.final_particles = static_cast<int>(world.model().disc_count());
   write_picture(dir / "fig1b.png", p.removal == qs::prep::Removal::none ? minimal : world, view);
   write_sample(dir, spec, world);
-  qs::io::write_file_atomic(dir / "summary.json", summary_json(spec, r));
+  qs::text::write_json_file(dir / "summary.json", summary_json(spec, r));
   r.ok = true;
   return r;
 }
@@ -126,35 +116,40 @@ void print_result(const SeedResult& r, bool quiet) {
                rep.stable_after_removal ? "yes" : "NO", rep.seconds_total);
 }
 
-std::string seeds_report(const std::vector<SeedResult>& results, std::string& csv) {
-  csv =
-      "seed,volume_fraction_max,volume_fraction_min,volume_fraction,bond_number,particles,"
-      "removed,stable\n";
+// seeds.csv: one row per seed.
+std::string seeds_csv(const std::vector<SeedResult>& results) {
+  std::string csv =
+      qs::text::csv_header({"seed", "volume_fraction_max", "volume_fraction_min", "volume_fraction",
+                            "bond_number", "particles", "removed", "stable"});
+  for (const SeedResult& r : results) {
+    csv += qs::text::CsvRow()
+               .number(r.seed)
+               .number(r.nu_max)
+               .number(r.nu_min)
+               .number(r.report.final.bulk)
+               .number(r.report.bond_number)
+               .number(r.report.final_particles)
+               .number(r.report.removed)
+               .number(r.report.stable_after_removal ? 1 : 0)
+               .line();
+  }
+  return csv;
+}
+
+// seeds.json: the ranges of the maximal and the minimal volume fraction over the seeds.
+qs::text::Json seeds_json(const std::vector<SeedResult>& results) {
   double max_lo = 1, max_hi = 0, min_lo = 1, min_hi = 0;
   for (const SeedResult& r : results) {
-    csv += std::to_string(r.seed) + ",";
-    qs::io::append_number(csv, r.nu_max);
-    csv += ",";
-    qs::io::append_number(csv, r.nu_min);
-    csv += ",";
-    qs::io::append_number(csv, r.report.final.bulk);
-    csv += ",";
-    qs::io::append_number(csv, r.report.bond_number);
-    csv += "," + std::to_string(r.report.final_particles) + "," + std::to_string(r.report.removed) +
-           "," + (r.report.stable_after_removal ? "1" : "0") + "\n";
     max_lo = std::min(max_lo, r.nu_max);
     max_hi = std::max(max_hi, r.nu_max);
     min_lo = std::min(min_lo, r.nu_min);
     min_hi = std::max(min_hi, r.nu_min);
   }
-  std::string j = "{\n";
-  append_field(j, "samples", static_cast<double>(results.size()));
-  append_field(j, "volume_fraction_max_low", max_lo);
-  append_field(j, "volume_fraction_max_high", max_hi);
-  append_field(j, "volume_fraction_min_low", min_lo);
-  append_field(j, "volume_fraction_min_high", min_hi, true);
-  j += "}\n";
-  return j;
+  return {{"samples", results.size()},
+          {"volume_fraction_max_low", max_lo},
+          {"volume_fraction_max_high", max_hi},
+          {"volume_fraction_min_low", min_lo},
+          {"volume_fraction_min_high", min_hi}};
 }
 
 }  // namespace
@@ -222,11 +217,12 @@ int prepare_command(const std::vector<std::string>& arguments) {
   for (const SeedResult& r : results) {
     if (!r.ok) return exit_failure;
   }
-  std::string csv;
-  const std::string json = seeds_report(results, csv);
-  qs::io::write_file_atomic(out / "seeds.csv", csv);
-  qs::io::write_file_atomic(out / "seeds.json", json);
-  if (!args.quiet) std::fprintf(stderr, "prepare: wrote %s\n%s", out.c_str(), json.c_str());
+  const qs::text::Json json = seeds_json(results);
+  qs::text::write_file_atomic(out / "seeds.csv", seeds_csv(results));
+  qs::text::write_json_file(out / "seeds.json", json);
+  if (!args.quiet) {
+    std::fprintf(stderr, "prepare: wrote %s\n%s", out.c_str(), qs::text::json_text(json).c_str());
+  }
   return exit_ok;
 }
 

@@ -13,15 +13,16 @@
 
 #include "io/build_info.h"
 #include "io/error.h"
-#include "io/files.h"
 #include "io/image.h"
 #include "io/series.h"
-#include "io/text.h"
 #include "io/vtk.h"
+#include "text/files.h"
+#include "text/json.h"
 
 namespace quicksand {
 namespace fs = std::filesystem;
 using qs::io::InputError;
+using qs::text::Json;
 
 namespace {
 
@@ -57,24 +58,6 @@ std::string utc_now() {
   char buffer[32];
   std::strftime(buffer, sizeof buffer, "%Y-%m-%dT%H:%M:%SZ", &tm);
   return buffer;
-}
-
-std::string json_string(std::string_view s) {
-  std::string out(1, '"');
-  out += qs::io::json_escape(s);
-  out += '"';
-  return out;
-}
-
-std::string json_number(double x) {
-  return std::isfinite(x) ? qs::io::format_number(x) : json_string(qs::io::format_number(x));
-}
-
-std::string json_strings(const std::vector<std::string>& list) {
-  std::string out = "[";
-  for (std::size_t i = 0; i < list.size(); ++i)
-    out += (i > 0 ? ", " : "") + json_string(list[i]);
-  return out + "]";
 }
 
 // Everything the run writes, and the totals it keeps, in one place.
@@ -133,13 +116,13 @@ void RunOutputs::write_series_row() {
 
 void RunOutputs::write_frame() {
   const std::size_t index = setup_.progress.frames.size();
-  qs::io::write_file_atomic(at(qs::io::particles_frame_name(index)),
-                            qs::io::particles_vtp(setup_.world));
-  qs::io::write_file_atomic(at(qs::io::contacts_frame_name(index)),
-                            qs::io::contacts_vtp(setup_.world));
+  qs::text::write_file_atomic(at(qs::io::particles_frame_name(index)),
+                              qs::io::particles_vtp(setup_.world));
+  qs::text::write_file_atomic(at(qs::io::contacts_frame_name(index)),
+                              qs::io::contacts_vtp(setup_.world));
   const qs::State& state = setup_.world.state();
   setup_.progress.frames.push_back({state.step, state.time});
-  qs::io::write_file_atomic(at(pvd_name), qs::io::pvd_collection(setup_.progress.frames));
+  qs::text::write_file_atomic(at(pvd_name), qs::io::pvd_collection(setup_.progress.frames));
 }
 
 void RunOutputs::write_image() {
@@ -167,8 +150,8 @@ void RunOutputs::write_checkpoint() {
 void RunOutputs::start_fresh() {
   fs::create_directories(at("frames"));
   fs::create_directories(at("images"));
-  qs::io::write_file_atomic(at("scene.toml"), setup_.scene_text);
-  qs::io::write_file_atomic(at("scene.resolved.toml"), setup_.scene.resolved_toml);
+  qs::text::write_file_atomic(at("scene.toml"), setup_.scene_text);
+  qs::text::write_file_atomic(at("scene.resolved.toml"), setup_.scene.resolved_toml);
   const auto& view = setup_.scene.output.view;
   setup_.progress.view = view ? *view : qs::io::automatic_view(setup_.world);
   write_manifest("running", "");
@@ -202,7 +185,7 @@ void RunOutputs::start_resumed() {
   }
   for (std::uint64_t i = p.images; fs::remove(at(image_name(i)), ec); ++i) {
   }
-  qs::io::write_file_atomic(at(pvd_name), qs::io::pvd_collection(p.frames));
+  qs::text::write_file_atomic(at(pvd_name), qs::io::pvd_collection(p.frames));
   write_manifest("running", "");
   open_series("ab");
 }
@@ -224,58 +207,60 @@ void RunOutputs::write_manifest(const std::string& status, const std::string& st
   const qs::StepStats& stats = world.last_stats();
   const qs::io::RunProgress& p = setup_.progress;
   const qs::io::OutputSpec& o = setup_.scene.output;
-  const double wall = wall_seconds();
   const double steps = static_cast<double>(state.step);
-  std::string j = "{\n";
-  j += "  \"quicksand\": {\"version\": " + json_string(qs::io::project_version()) +
-       ", \"git_revision\": " + json_string(qs::io::git_revision()) +
-       ", \"build_type\": " + json_string(qs::io::build_type()) +
-       ", \"compiler\": " + json_string(qs::io::compiler()) +
-       ", \"build_flags\": " + json_string(qs::io::build_flags()) + "},\n";
-  j += "  \"status\": " + json_string(status) + ",\n";
-  j += "  \"command\": " + json_strings(options_.command_line) + ",\n";
-  j += "  \"scene_file\": " + json_string(setup_.scene.file.string()) + ",\n";
-  j += "  \"overrides\": " + json_strings(setup_.overrides) + ",\n";
-  j += "  \"seed\": " + std::to_string(world.model().def.solver.seed) + ",\n";
-  j += "  \"discs\": " + std::to_string(world.model().disc_count()) + ",\n";
-  j += "  \"walls\": " + std::to_string(world.model().walls.size()) + ",\n";
-  j += "  \"session_started_utc\": " + json_string(started_utc_) + ",\n";
-  j += "  \"resumed_from_step\": " +
-       (setup_.resumed ? std::to_string(resumed_from_) : std::string("null")) + ",\n";
-  j += "  \"wall_seconds\": " + json_number(wall) + ",\n";
-  j += "  \"schedule_steps\": {\"stop\": " + std::to_string(setup_.scene.stop.steps) +
-       ", \"series\": " + std::to_string(o.series_every) +
-       ", \"frames\": " + std::to_string(o.frame_every) +
-       ", \"images\": " + std::to_string(o.image_every) +
-       ", \"checkpoints\": " + std::to_string(o.checkpoint_every) + "},\n";
-  j += "  \"outputs\": {\"series\": \"series.csv\", \"pvd\": \"series.pvd\", \"frames\": " +
-       std::to_string(p.frames.size()) + ", \"images\": " + std::to_string(p.images) +
-       ", \"checkpoint\": \"checkpoint.qsc\", \"scene\": \"scene.toml\", "
-       "\"resolved_scene\": \"scene.resolved.toml\"},\n";
+  Json j;
+  j["quicksand"] = {{"version", qs::io::project_version()},
+                    {"git_revision", qs::io::git_revision()},
+                    {"build_type", qs::io::build_type()},
+                    {"compiler", qs::io::compiler()},
+                    {"build_flags", qs::io::build_flags()}};
+  j["status"] = status;
+  j["command"] = options_.command_line;
+  j["scene_file"] = setup_.scene.file.string();
+  j["overrides"] = setup_.overrides;
+  j["seed"] = world.model().def.solver.seed;
+  j["discs"] = world.model().disc_count();
+  j["walls"] = world.model().walls.size();
+  j["session_started_utc"] = started_utc_;
+  j["resumed_from_step"] = setup_.resumed ? Json(resumed_from_) : Json(nullptr);
+  j["wall_seconds"] = wall_seconds();
+  j["schedule_steps"] = {{"stop", setup_.scene.stop.steps},
+                         {"series", o.series_every},
+                         {"frames", o.frame_every},
+                         {"images", o.image_every},
+                         {"checkpoints", o.checkpoint_every}};
+  j["outputs"] = {{"series", series_name},
+                  {"pvd", pvd_name},
+                  {"frames", p.frames.size()},
+                  {"images", p.images},
+                  {"checkpoint", checkpoint_name},
+                  {"scene", "scene.toml"},
+                  {"resolved_scene", "scene.resolved.toml"}};
   if (complete) {
     const double ke = qs::kinetic_energy(world.model(), state);
     const std::size_t dynamic = std::max<std::size_t>(1, dynamic_count(world.model()));
     char hash[32];
     std::snprintf(hash, sizeof hash, "%016llx",
                   static_cast<unsigned long long>(qs::hash_state(state)));
-    j += "  \"final\": {\"stop_reason\": " + json_string(stop_reason) +
-         ", \"time\": " + json_number(state.time) + ", \"step\": " + std::to_string(state.step) +
-         ", \"kinetic_energy\": " + json_number(ke) +
-         ", \"kinetic_energy_per_grain\": " + json_number(ke / static_cast<double>(dynamic)) +
-         ", \"contacts\": " + std::to_string(stats.closed) +
-         ", \"bonds\": " + std::to_string(qs::io::count_bonds(state)) +
-         ", \"max_overlap_last_step\": " + json_number(stats.max_overlap) +
-         ", \"max_overlap_run\": " + json_number(p.max_overlap) +
-         ", \"sweeps_total\": " + std::to_string(p.sweeps_total) + ", \"sweeps_mean\": " +
-         json_number(steps > 0 ? static_cast<double>(p.sweeps_total) / steps : 0.0) +
-         ", \"sweeps_max\": " + std::to_string(p.sweeps_max) +
-         ", \"steps_at_sweep_cap\": " + std::to_string(p.capped_steps) +
-         ", \"bonds_formed\": " + std::to_string(p.bonds_formed) +
-         ", \"bonds_broken\": " + std::to_string(p.bonds_broken) +
-         ", \"state_hash\": " + json_string(hash) + "},\n";
+    j["final"] = {{"stop_reason", stop_reason},
+                  {"time", state.time},
+                  {"step", state.step},
+                  {"kinetic_energy", ke},
+                  {"kinetic_energy_per_grain", ke / static_cast<double>(dynamic)},
+                  {"contacts", stats.closed},
+                  {"bonds", qs::io::count_bonds(state)},
+                  {"max_overlap_last_step", stats.max_overlap},
+                  {"max_overlap_run", p.max_overlap},
+                  {"sweeps_total", p.sweeps_total},
+                  {"sweeps_mean", steps > 0 ? static_cast<double>(p.sweeps_total) / steps : 0.0},
+                  {"sweeps_max", p.sweeps_max},
+                  {"steps_at_sweep_cap", p.capped_steps},
+                  {"bonds_formed", p.bonds_formed},
+                  {"bonds_broken", p.bonds_broken},
+                  {"state_hash", hash}};
   }
-  j += "  \"scene\": " + setup_.scene.resolved_json + "\n}\n";
-  qs::io::write_file_atomic(at(manifest_name), j);
+  j["scene"] = qs::text::parse_json(setup_.scene.resolved_json, "the resolved scene");
+  qs::text::write_json_file(at(manifest_name), j);
 }
 
 std::string stop_reason(const RunSetup& setup) {

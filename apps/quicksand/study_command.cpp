@@ -14,11 +14,10 @@
 #include "child_process.h"
 #include "commands.h"
 #include "io/error.h"
-#include "io/files.h"
-#include "io/text.h"
 #include "progress.h"
 #include "study_presets.h"
 #include "study_spec.h"
+#include "text/json.h"
 
 namespace quicksand {
 namespace fs = std::filesystem;
@@ -37,34 +36,29 @@ std::string format_duration(double seconds) {
   return buffer;
 }
 
-std::string parameters_json(const qs::study::StudySpec& spec, int jobs, int ranks) {
+qs::text::Json parameters_json(const qs::study::StudySpec& spec, int jobs, int ranks) {
   const auto& p = spec.prepare;
-  std::string j = "{\n";
-  auto add = [&](const char* k, double v) {
-    j += std::string("  \"") + k + "\": " + qs::io::format_number(v) + ",\n";
-  };
-  add("grains", p.deposition.grains);
-  add("width", p.deposition.width);
-  add("radius_min", p.deposition.radius_min);
-  add("radius_max", p.deposition.radius_max);
-  add("friction", p.friction);
-  add("rolling_friction", p.rolling_friction);
-  add("cohesion_range", p.cohesion_range);
-  add("settle_bond_number", p.settle_bond_number);
-  add("dt", p.dt);
-  add("tolerance", p.tolerance);
-  add("velocity_tolerance", p.velocity_tolerance);
-  add("seeds", spec.seeds);
-  add("first_seed", static_cast<double>(p.deposition.seed));
-  add("forces", static_cast<double>(spec.forces.size()));
-  add("intruder_positions", static_cast<double>(spec.intruder_x.size()));
-  add("intruder_radius_factor", spec.penetration.intruder.radius_factor);
-  add("intruder_density_factor", spec.penetration.intruder.density_factor);
-  add("force_includes_weight", spec.penetration.force_includes_weight ? 1 : 0);
-  add("jobs", jobs);
-  add("ranks", ranks);
-  j += "  \"study_file\": \"" + qs::io::json_escape(spec.source_name) + "\"\n}\n";
-  return j;
+  return {{"grains", p.deposition.grains},
+          {"width", p.deposition.width},
+          {"radius_min", p.deposition.radius_min},
+          {"radius_max", p.deposition.radius_max},
+          {"friction", p.friction},
+          {"rolling_friction", p.rolling_friction},
+          {"cohesion_range", p.cohesion_range},
+          {"settle_bond_number", p.settle_bond_number},
+          {"dt", p.dt},
+          {"tolerance", p.tolerance},
+          {"velocity_tolerance", p.velocity_tolerance},
+          {"seeds", spec.seeds},
+          {"first_seed", p.deposition.seed},
+          {"forces", spec.forces.size()},
+          {"intruder_positions", spec.intruder_x.size()},
+          {"intruder_radius_factor", spec.penetration.intruder.radius_factor},
+          {"intruder_density_factor", spec.penetration.intruder.density_factor},
+          {"force_includes_weight", spec.penetration.force_includes_weight},
+          {"jobs", jobs},
+          {"ranks", ranks},
+          {"study_file", spec.source_name}};
 }
 
 // The analysis and the report, on rank 0 after every run.
@@ -72,7 +66,7 @@ int write_study_report(const fs::path& out, const qs::study::StudySpec& spec, in
                        bool quiet) {
   const fs::path report = out / "report";
   fs::create_directories(report);
-  qs::io::write_file_atomic(report / "parameters.json", parameters_json(spec, jobs, ranks));
+  qs::text::write_json_file(report / "parameters.json", parameters_json(spec, jobs, ranks));
   const std::vector<qs::analysis::RunRecord> runs = qs::analysis::read_runs_csv(out / "runs.csv");
   const std::vector<qs::analysis::SampleRecord> samples =
       qs::analysis::read_samples_csv(out / "samples.csv");

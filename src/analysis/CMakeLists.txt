@@ -8,3 +8,4 @@ add_library(qs_analysis
   runs_table.cpp
 )
 target_include_directories(qs_analysis PUBLIC ${PROJECT_SOURCE_DIR}/src)
+target_link_libraries(qs_analysis PUBLIC qs_text)

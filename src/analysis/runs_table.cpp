@@ -1,218 +1,262 @@
-// CSV reading for runs.csv and samples.csv (docs/analysis.md section 5).
+// runs.csv and samples.csv, written by the study and read by the analysis (docs/analysis.md
+// section 5). Each table is one list of columns below; its header, its writer and its reader all
+// follow that list, so that a column cannot be added to one and forgotten in another.
 #include "analysis/runs_table.h"
 
+#include <array>
 #include <charconv>
 #include <cmath>
-#include <fstream>
 #include <map>
 #include <set>
-#include <sstream>
+#include <utility>
+
+#include "text/csv.h"
+#include "text/files.h"
 
 namespace qs::analysis {
 
 namespace {
 
-// Splits one line into fields; `"` quotes a field, `""` inside quotes is a quote.
-std::vector<std::string> split_fields(std::string_view line, const std::string& where) {
-  std::vector<std::string> fields(1);
-  bool quoted = false;
-  for (std::size_t i = 0; i < line.size(); ++i) {
-    const char c = line[i];
-    if (quoted) {
-      if (c == '"' && i + 1 < line.size() && line[i + 1] == '"') {
-        fields.back() += '"';
-        ++i;
-      } else if (c == '"') {
-        quoted = false;
-      } else {
-        fields.back() += c;
-      }
-    } else if (c == '"') {
-      quoted = true;
-    } else if (c == ',') {
-      fields.emplace_back();
-    } else {
-      fields.back() += c;
-    }
-  }
-  if (quoted) throw TableError(where + ": unterminated quote");
-  return fields;
+std::string place(const std::string& source, std::size_t line, const std::string& column) {
+  return source + ":" + std::to_string(line) + ": column '" + column + "'";
 }
 
-// A table as header-indexed rows; `line` is the 1-based line number of each row.
-struct Table {
-  std::map<std::string, std::size_t> column;
-  std::vector<std::vector<std::string>> rows;
-  std::vector<std::size_t> line;
-};
-
-Table parse_table(std::string_view text, const std::string& source,
-                  const std::vector<std::string>& required) {
-  Table t;
-  std::size_t header_fields = 0;
-  std::size_t number = 0;
-  bool have_header = false;
-  std::size_t begin = 0;
-  while (begin <= text.size()) {
-    std::size_t end = text.find('\n', begin);
-    if (end == std::string_view::npos) end = text.size();
-    std::string_view line = text.substr(begin, end - begin);
-    begin = end + 1;
-    ++number;
-    if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
-    if (line.find_first_not_of(" \t") == std::string_view::npos) continue;
-    const std::string where = source + ":" + std::to_string(number);
-    std::vector<std::string> fields = split_fields(line, where);
-    if (!have_header) {
-      have_header = true;
-      header_fields = fields.size();
-      for (std::size_t i = 0; i < fields.size(); ++i) {
-        if (!t.column.emplace(fields[i], i).second) {
-          throw TableError(where + ": column '" + fields[i] + "' appears twice");
-        }
-      }
-      for (const std::string& name : required) {
-        if (!t.column.count(name)) {
-          throw TableError(where + ": missing column '" + name + "'");
-        }
-      }
-      continue;
-    }
-    if (fields.size() != header_fields) {
-      throw TableError(where + ": " + std::to_string(fields.size()) + " fields, the header has " +
-                       std::to_string(header_fields));
-    }
-    t.rows.push_back(std::move(fields));
-    t.line.push_back(number);
-  }
-  if (!have_header) throw TableError(source + ": empty table (no header)");
-  return t;
-}
-
-class RowReader {
+// One field of a row being read; its conversions name the place on error.
+class Field {
  public:
-  RowReader(const Table& t, std::size_t row, const std::string& source)
-      : table_(t), row_(row), source_(source) {}
+  Field(const std::string& text, const std::string& source, std::size_t line, const char* column)
+      : text_(text), source_(source), line_(line), column_(column) {}
 
-  const std::string& text(const std::string& name) const {
-    return table_.rows[row_][table_.column.at(name)];
+  const std::string& text() const { return text_; }
+  const std::string& non_empty_text() const {
+    if (text_.empty()) fail("empty");
+    return text_;
   }
-  std::string where(const std::string& name) const {
-    return source_ + ":" + std::to_string(table_.line[row_]) + ": column '" + name + "'";
-  }
-  double number(const std::string& name) const {
-    const std::string& s = text(name);
+  double number() const {
     double x = 0.0;
-    const auto r = std::from_chars(s.data(), s.data() + s.size(), x);
-    if (s.empty() || r.ec != std::errc() || r.ptr != s.data() + s.size() || !std::isfinite(x)) {
-      throw TableError(where(name) + ": '" + s + "' is not a finite number");
+    const auto r = std::from_chars(text_.data(), text_.data() + text_.size(), x);
+    if (text_.empty() || r.ec != std::errc() || r.ptr != text_.data() + text_.size() ||
+        !std::isfinite(x)) {
+      fail("'" + text_ + "' is not a finite number");
     }
     return x;
   }
-  std::optional<double> optional_number(const std::string& name) const {
-    if (text(name).empty()) return std::nullopt;
-    return number(name);
+  std::optional<double> optional_number() const {
+    if (text_.empty()) return std::nullopt;
+    return number();
   }
   template <class Integer>
-  Integer integer(const std::string& name) const {
-    const std::string& s = text(name);
+  Integer integer() const {
     Integer x = 0;
-    const auto r = std::from_chars(s.data(), s.data() + s.size(), x);
-    if (s.empty() || r.ec != std::errc() || r.ptr != s.data() + s.size()) {
-      throw TableError(where(name) + ": '" + s + "' is not an integer in range");
+    const auto r = std::from_chars(text_.data(), text_.data() + text_.size(), x);
+    if (text_.empty() || r.ec != std::errc() || r.ptr != text_.data() + text_.size()) {
+      fail("'" + text_ + "' is not an integer in range");
     }
     return x;
   }
-  bool boolean(const std::string& name) const {
-    const std::string& s = text(name);
-    if (s == "true" || s == "1") return true;
-    if (s == "false" || s == "0") return false;
-    throw TableError(where(name) + ": '" + s + "' is not true/false/1/0");
+  bool boolean() const {
+    if (text_ == "true" || text_ == "1") return true;
+    if (text_ == "false" || text_ == "0") return false;
+    fail("'" + text_ + "' is not true/false/1/0");
   }
 
  private:
-  const Table& table_;
-  std::size_t row_;
+  [[noreturn]] void fail(const std::string& why) const {
+    throw TableError(place(source_, line_, column_) + ": " + why);
+  }
+  const std::string& text_;
   const std::string& source_;
+  std::size_t line_;
+  const char* column_;
 };
 
-std::string read_whole(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw TableError(path.string() + ": cannot open");
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
+// One column of a table: its header name, how a record's field is written, how it is read back.
+template <class Record>
+struct Column {
+  const char* name;
+  void (*write)(text::CsvRow& row, const Record& record);
+  void (*read)(const Field& field, Record& record);
+};
+
+// Booleans as the study has always written them.
+int as_digit(bool b) {
+  return b ? 1 : 0;
+}
+
+using RunColumn = Column<RunRecord>;
+using Row = text::CsvRow;
+
+// runs.csv (docs/analysis.md section 5.1), in the order the study writes it.
+const RunColumn run_table[] = {
+    {"density_label", [](Row& w, const RunRecord& r) { w.text(r.density_label); },
+     [](const Field& f, RunRecord& r) { r.density_label = f.non_empty_text(); }},
+    {"target_volume_fraction",
+     [](Row& w, const RunRecord& r) { w.number(r.target_volume_fraction); },
+     [](const Field& f, RunRecord& r) { r.target_volume_fraction = f.optional_number(); }},
+    {"volume_fraction", [](Row& w, const RunRecord& r) { w.number(r.volume_fraction); },
+     [](const Field& f, RunRecord& r) { r.volume_fraction = f.number(); }},
+    {"sample_seed", [](Row& w, const RunRecord& r) { w.number(r.sample_seed); },
+     [](const Field& f, RunRecord& r) { r.sample_seed = f.integer<std::uint64_t>(); }},
+    {"intruder_x", [](Row& w, const RunRecord& r) { w.number(r.intruder_x); },
+     [](const Field& f, RunRecord& r) { r.intruder_x = f.number(); }},
+    {"force_over_cohesion", [](Row& w, const RunRecord& r) { w.number(r.force_over_cohesion); },
+     [](const Field& f, RunRecord& r) { r.force_over_cohesion = f.number(); }},
+    {"depth_weight_fraction", [](Row& w, const RunRecord& r) { w.number(r.depth_weight_fraction); },
+     [](const Field& f, RunRecord& r) { r.depth_weight_fraction = f.number(); }},
+    {"average_velocity", [](Row& w, const RunRecord& r) { w.number(r.average_velocity); },
+     [](const Field& f, RunRecord& r) { r.average_velocity = f.optional_number(); }},
+    {"has_plateau", [](Row& w, const RunRecord& r) { w.number(as_digit(r.has_plateau)); },
+     [](const Field& f, RunRecord& r) { r.has_plateau = f.boolean(); }},
+    {"reached_floor", [](Row& w, const RunRecord& r) { w.number(as_digit(r.reached_floor)); },
+     [](const Field& f, RunRecord& r) { r.reached_floor = f.boolean(); }},
+    {"bonds_broken", [](Row& w, const RunRecord& r) { w.number(r.bonds_broken); },
+     [](const Field& f, RunRecord& r) { r.bonds_broken = f.integer<std::int64_t>(); }},
+    {"run_dir", [](Row& w, const RunRecord& r) { w.text(r.run_dir); },
+     [](const Field& f, RunRecord& r) { r.run_dir = f.text(); }},
+};
+
+using SampleColumn = Column<SampleRecord>;
+
+// samples.csv (docs/analysis.md section 5.2).
+const SampleColumn sample_table[] = {
+    {"sample_seed", [](Row& w, const SampleRecord& s) { w.number(s.sample_seed); },
+     [](const Field& f, SampleRecord& s) { s.sample_seed = f.integer<std::uint64_t>(); }},
+    {"volume_fraction_max", [](Row& w, const SampleRecord& s) { w.number(s.volume_fraction_max); },
+     [](const Field& f, SampleRecord& s) { s.volume_fraction_max = f.number(); }},
+    {"volume_fraction_min", [](Row& w, const SampleRecord& s) { w.number(s.volume_fraction_min); },
+     [](const Field& f, SampleRecord& s) { s.volume_fraction_min = f.number(); }},
+    {"bond_number", [](Row& w, const SampleRecord& s) { w.number(s.bond_number); },
+     [](const Field& f, SampleRecord& s) { s.bond_number = f.number(); }},
+};
+
+template <class Record, std::size_t N>
+std::vector<std::string> names_of(const Column<Record> (&columns)[N]) {
+  std::vector<std::string> names;
+  for (const Column<Record>& c : columns)
+    names.emplace_back(c.name);
+  return names;
+}
+
+template <class Record, std::size_t N>
+std::string format_record(const Record& record, const Column<Record> (&columns)[N]) {
+  Row row;
+  for (const Column<Record>& c : columns)
+    c.write(row, record);
+  return row.line();
+}
+
+// A table's records, each with the line it was read from. Columns are found by header name, in
+// any order; columns not in `columns` are ignored.
+template <class Record, std::size_t N>
+std::vector<std::pair<Record, std::size_t>> read_records(std::string_view text,
+                                                         const std::string& source,
+                                                         const Column<Record> (&columns)[N]) {
+  std::vector<text::CsvRecord> rows;
+  try {
+    rows = text::read_csv(text);
+  } catch (const text::CsvSyntaxError& e) {
+    throw TableError(source + ":" + std::to_string(e.line) + ": " + e.what());
+  }
+  if (rows.empty()) throw TableError(source + ": empty table (no header)");
+  const text::CsvRecord& header = rows.front();
+  const std::string where = source + ":" + std::to_string(header.line);
+  std::map<std::string, std::size_t> index;
+  for (std::size_t i = 0; i < header.fields.size(); ++i) {
+    if (!index.emplace(header.fields[i], i).second) {
+      throw TableError(where + ": column '" + header.fields[i] + "' appears twice");
+    }
+  }
+  std::array<std::size_t, N> at{};
+  for (std::size_t k = 0; k < N; ++k) {
+    const auto it = index.find(columns[k].name);
+    if (it == index.end()) {
+      throw TableError(where + ": missing column '" + columns[k].name + "'");
+    }
+    at[k] = it->second;
+  }
+  std::vector<std::pair<Record, std::size_t>> records;
+  for (std::size_t i = 1; i < rows.size(); ++i) {
+    const text::CsvRecord& row = rows[i];
+    if (row.fields.size() != header.fields.size()) {
+      throw TableError(source + ":" + std::to_string(row.line) + ": " +
+                       std::to_string(row.fields.size()) + " fields, the header has " +
+                       std::to_string(header.fields.size()));
+    }
+    Record record;
+    for (std::size_t k = 0; k < N; ++k)
+      columns[k].read(Field(row.fields[at[k]], source, row.line, columns[k].name), record);
+    records.emplace_back(std::move(record), row.line);
+  }
+  return records;
+}
+
+std::string read_table_file(const std::filesystem::path& path) {
+  try {
+    return text::read_file(path);
+  } catch (const std::runtime_error& e) {
+    throw TableError(e.what());
+  }
 }
 
 }  // namespace
 
 const std::vector<std::string>& run_columns() {
-  static const std::vector<std::string> names = {
-      "density_label", "target_volume_fraction", "volume_fraction",       "sample_seed",
-      "intruder_x",    "force_over_cohesion",    "depth_weight_fraction", "average_velocity",
-      "has_plateau",   "reached_floor",          "bonds_broken",          "run_dir"};
+  static const std::vector<std::string> names = names_of(run_table);
   return names;
 }
 
 const std::vector<std::string>& sample_columns() {
-  static const std::vector<std::string> names = {"sample_seed", "volume_fraction_max",
-                                                 "volume_fraction_min", "bond_number"};
+  static const std::vector<std::string> names = names_of(sample_table);
   return names;
 }
 
+std::string runs_csv_header() {
+  return text::csv_header(run_columns());
+}
+
+std::string format_run_row(const RunRecord& record) {
+  return format_record(record, run_table);
+}
+
+std::string samples_csv_header() {
+  return text::csv_header(sample_columns());
+}
+
+std::string format_sample_row(const SampleRecord& record) {
+  return format_record(record, sample_table);
+}
+
 std::vector<RunRecord> parse_runs_csv(std::string_view text, const std::string& source) {
-  const Table t = parse_table(text, source, run_columns());
   std::vector<RunRecord> runs;
-  for (std::size_t i = 0; i < t.rows.size(); ++i) {
-    const RowReader r(t, i, source);
-    RunRecord rec;
-    rec.density_label = r.text("density_label");
-    if (rec.density_label.empty()) throw TableError(r.where("density_label") + ": empty");
-    rec.target_volume_fraction = r.optional_number("target_volume_fraction");
-    rec.volume_fraction = r.number("volume_fraction");
-    rec.sample_seed = r.integer<std::uint64_t>("sample_seed");
-    rec.intruder_x = r.number("intruder_x");
-    rec.force_over_cohesion = r.number("force_over_cohesion");
-    rec.depth_weight_fraction = r.number("depth_weight_fraction");
-    rec.average_velocity = r.optional_number("average_velocity");
-    rec.has_plateau = r.boolean("has_plateau");
-    rec.reached_floor = r.boolean("reached_floor");
-    rec.bonds_broken = r.integer<std::int64_t>("bonds_broken");
-    rec.run_dir = r.text("run_dir");
-    if (rec.has_plateau && !rec.average_velocity) {
-      throw TableError(r.where("average_velocity") + ": empty, but has_plateau is true");
+  for (auto& [record, line] : read_records(text, source, run_table)) {
+    if (record.has_plateau && !record.average_velocity) {
+      throw TableError(place(source, line, "average_velocity") +
+                       ": empty, but has_plateau is true");
     }
-    runs.push_back(std::move(rec));
+    runs.push_back(std::move(record));
   }
   return runs;
 }
 
 std::vector<SampleRecord> parse_samples_csv(std::string_view text, const std::string& source) {
-  const Table t = parse_table(text, source, sample_columns());
   std::vector<SampleRecord> samples;
   std::set<std::uint64_t> seen;
-  for (std::size_t i = 0; i < t.rows.size(); ++i) {
-    const RowReader r(t, i, source);
-    SampleRecord s;
-    s.sample_seed = r.integer<std::uint64_t>("sample_seed");
-    s.volume_fraction_max = r.number("volume_fraction_max");
-    s.volume_fraction_min = r.number("volume_fraction_min");
-    s.bond_number = r.number("bond_number");
-    if (!seen.insert(s.sample_seed).second) {
-      throw TableError(r.where("sample_seed") + ": seed " + std::to_string(s.sample_seed) +
-                       " appears twice");
+  for (const auto& [record, line] : read_records(text, source, sample_table)) {
+    if (!seen.insert(record.sample_seed).second) {
+      throw TableError(place(source, line, "sample_seed") + ": seed " +
+                       std::to_string(record.sample_seed) + " appears twice");
     }
-    samples.push_back(s);
+    samples.push_back(record);
   }
   return samples;
 }
 
 std::vector<RunRecord> read_runs_csv(const std::filesystem::path& path) {
-  return parse_runs_csv(read_whole(path), path.string());
+  return parse_runs_csv(read_table_file(path), path.string());
 }
 
 std::vector<SampleRecord> read_samples_csv(const std::filesystem::path& path) {
-  return parse_samples_csv(read_whole(path), path.string());
+  return parse_samples_csv(read_table_file(path), path.string());
 }
 
 RunResult to_run_result(const RunRecord& record) {

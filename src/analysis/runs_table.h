@@ -1,5 +1,7 @@
 // The tables a study writes and the analysis reads (docs/analysis.md section 5): runs.csv, one
-// row per penetration run, and samples.csv, one row per prepared sample configuration.
+// row per penetration run, and samples.csv, one row per prepared sample configuration. Each table
+// is described once (runs_table.cpp: a column's name, how it is written and how it is read back),
+// and the study's writer (src/study/study.cpp) and the readers here both follow that description.
 #pragma once
 
 #include <cstdint>
@@ -50,6 +52,14 @@ struct SampleRecord {
 // The exact header names, in the order the study writes them.
 const std::vector<std::string>& run_columns();
 const std::vector<std::string>& sample_columns();
+
+// The header line and one record's line, as the study writes them (the project's CSV rule,
+// text/csv.h): numbers in the shortest form that reads back to the same bits, an empty field for
+// a missing value, booleans as 1/0.
+std::string runs_csv_header();
+std::string format_run_row(const RunRecord& record);
+std::string samples_csv_header();
+std::string format_sample_row(const SampleRecord& record);
 
 // Parse a whole table; `source` names it in error messages. Booleans are true/false or 1/0; a row
 // with has_plateau true needs an average_velocity. Empty lines are skipped; fields may be quoted

@@ -7,17 +7,15 @@ add_library(qs_io
   build_info.cpp
   checkpoint.cpp
   error.cpp
-  files.cpp
   image.cpp
   particles.cpp
   scene_parse.cpp
   series.cpp
-  text.cpp
   toml_reader.cpp
   vtk.cpp
 )
 target_include_directories(qs_io PUBLIC ${PROJECT_SOURCE_DIR}/src)
-target_link_libraries(qs_io PUBLIC qs_engine PRIVATE PkgConfig::CAIRO)
+target_link_libraries(qs_io PUBLIC qs_engine qs_text PRIVATE PkgConfig::CAIRO)
 
 # toml++: Debian ships it compiled (libtomlplusplus.so); the fuzz build compiles it header-only
 # with the instrumented parser (QS_FUZZ).

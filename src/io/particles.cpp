@@ -5,9 +5,9 @@
 #include <cstdio>
 
 #include "io/error.h"
-#include "io/text.h"
 #include "qs/broad_phase.h"
 #include "qs/rng.h"
+#include "text/numbers.h"
 
 namespace qs::io {
 namespace {
@@ -46,7 +46,7 @@ void make_box_fill(const ParticleBlock& b, DiscList& out, const std::string& lab
   const double x0 = b.box[0], y0 = b.box[1], x1 = b.box[2], y1 = b.box[3];
   if (x1 - x0 < 2.0 * b.radius.max || y1 - y0 < 2.0 * b.radius.max) {
     throw InputError(b.where + ": box_fill: the box is smaller than a disc of radius " +
-                     format_number(b.radius.max));
+                     text::format_number(b.radius.max));
   }
   const double cell = 2.0 * b.radius.max;
   const auto nx = static_cast<std::int64_t>(std::ceil((x1 - x0) / cell));
@@ -138,13 +138,13 @@ std::vector<DiscDef> parse_particle_text(std::string_view text, const std::strin
       if (count == 3) {
         throw InputError(where + ": expected 3 values 'x y r' per line, found more");
       }
-      const std::optional<double> v = parse_double(token);
+      const std::optional<double> v = text::parse_double(token);
       if (!v || !std::isfinite(*v)) {
         throw InputError(where + ": expected a finite number (" + column_names[count] + "), got '" +
                          std::string(token.substr(0, 40)) + "'");
       }
       if (count == 2 && !(*v > 0.0)) {
-        throw InputError(where + ": expected a radius > 0, got " + format_number(*v));
+        throw InputError(where + ": expected a radius > 0, got " + text::format_number(*v));
       }
       values[count++] = *v;
     }
@@ -244,7 +244,7 @@ World build_world(const Scene& scene, const DiscList& discs) {
     std::snprintf(amount, sizeof amount, "%.6g", worst);
     throw InputError(discs.origin[worst_pair->a] + ": initial overlap of " + amount + " with " +
                      other + " (expected at most world.max_initial_overlap = " +
-                     format_number(scene.max_initial_overlap) + ")");
+                     text::format_number(scene.max_initial_overlap) + ")");
   }
   return world;
 }

@@ -11,8 +11,10 @@
 
 #include "io/error.h"
 #include "io/scene.h"
-#include "io/text.h"
 #include "io/toml_reader.h"
+#include "text/files.h"
+#include "text/json.h"
+#include "text/numbers.h"
 
 namespace qs::io {
 namespace {
@@ -166,7 +168,7 @@ void apply_override(toml::table& root, const Override& override_) {
       if (!table->contains(part)) table->insert(part, toml::table{});
       at = table->get(part);
     } else if (auto* array = at->as_array()) {
-      const std::optional<std::int64_t> index = parse_int(part);
+      const std::optional<std::int64_t> index = text::parse_int(part);
       if (!index || *index < 0 || static_cast<std::size_t>(*index) >= array->size()) {
         throw InputError(source + ": '" + walked + "' has " + std::to_string(array->size()) +
                          " entries; '" + part + "' is not an index in [0, " +
@@ -233,8 +235,8 @@ void read_world(TableReader r, Scene& scene) {
     w.x_min = r.required_number("x_min", Range::any(), "periodic_x needs x_min and x_max");
     w.x_max = r.required_number("x_max", Range::any(), "periodic_x needs x_min and x_max");
     if (!(w.x_max > w.x_min)) {
-      r.fail("x_max", "expected x_max > x_min = " + format_number(w.x_min) + ", got " +
-                          format_number(w.x_max));
+      r.fail("x_max", "expected x_max > x_min = " + text::format_number(w.x_min) + ", got " +
+                          text::format_number(w.x_max));
     }
   }
   scene.max_initial_overlap =
@@ -277,8 +279,8 @@ RadiusSpec read_radius(TableReader& r) {
   spec.min = t.required_number("min", Range::positive());
   spec.max = t.required_number("max", Range::positive());
   if (spec.max < spec.min) {
-    t.fail("max",
-           "expected max >= min = " + format_number(spec.min) + ", got " + format_number(spec.max));
+    t.fail("max", "expected max >= min = " + text::format_number(spec.min) + ", got " +
+                      text::format_number(spec.max));
   }
   t.finish();
   return spec;
@@ -455,21 +457,38 @@ void read_output(TableReader r, Scene& scene) {
   r.finish();
 }
 
+// A TOML value as JSON, by the project's JSON rules (text/json.h): an infinite float is null.
+// Dates and times, which scenes do not use, become their TOML text.
+text::Json to_json(const toml::node& node) {
+  if (const toml::table* t = node.as_table()) {
+    text::Json object = text::Json::object();
+    for (const auto& [key, value] : *t)
+      object[std::string(key.str())] = to_json(value);
+    return object;
+  }
+  if (const toml::array* a = node.as_array()) {
+    text::Json array = text::Json::array();
+    for (const toml::node& value : *a)
+      array.push_back(to_json(value));
+    return array;
+  }
+  if (const auto* v = node.as_string()) return v->get();
+  if (const auto* v = node.as_integer()) return v->get();
+  if (const auto* v = node.as_floating_point()) return v->get();
+  if (const auto* v = node.as_boolean()) return v->get();
+  std::ostringstream other;
+  node.visit([&](const auto& value) { other << value; });
+  return other.str();
+}
+
 }  // namespace
 
 std::string read_text_file(const std::filesystem::path& file) {
-  std::error_code ec;
-  if (std::filesystem::is_directory(file, ec)) {
-    throw InputError(file.string() + ": cannot read: it is a folder, expected a file");
+  try {
+    return text::read_file(file);
+  } catch (const std::runtime_error& e) {
+    throw InputError(e.what());
   }
-  std::ifstream in(file, std::ios::binary);
-  if (!in) {
-    throw InputError(file.string() + ": cannot read: " + std::string(std::strerror(errno)));
-  }
-  std::ostringstream text;
-  text << in.rdbuf();
-  if (in.bad()) throw InputError(file.string() + ": read error");
-  return text.str();
 }
 
 toml::table parse_toml_document(std::string_view text, const std::string& name,
@@ -539,9 +558,7 @@ Scene parse_scene(std::string_view text, const std::filesystem::path& file,
   std::ostringstream toml_text;
   toml_text << resolved;
   scene.resolved_toml = toml_text.str();
-  std::ostringstream json_text;
-  json_text << toml::json_formatter{resolved};
-  scene.resolved_json = json_text.str();
+  scene.resolved_json = text::json_text(to_json(resolved));
   return scene;
 }
 

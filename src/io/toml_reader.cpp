@@ -3,7 +3,7 @@
 #include <cmath>
 
 #include "io/error.h"
-#include "io/text.h"
+#include "text/numbers.h"
 
 namespace qs::io {
 namespace {
@@ -16,7 +16,7 @@ const toml::table& empty_table() {
 std::string quoted_value(const toml::node& node) {
   if (const auto* s = node.as_string()) return "'" + s->get() + "'";
   if (const auto* i = node.as_integer()) return std::to_string(i->get());
-  if (const auto* f = node.as_floating_point()) return format_number(f->get());
+  if (const auto* f = node.as_floating_point()) return text::format_number(f->get());
   if (const auto* b = node.as_boolean()) return b->get() ? "true" : "false";
   return describe_type(node);
 }
@@ -71,14 +71,14 @@ std::string Range::describe() const {
   if (has_lo && has_hi) {
     s += " in ";
     s += lo_open ? "(" : "[";
-    s += format_number(lo) + ", " + format_number(hi);
+    s += text::format_number(lo) + ", " + text::format_number(hi);
     s += hi_open ? ")" : "]";
   } else if (has_lo) {
     s += lo_open ? " > " : " >= ";
-    s += format_number(lo);
+    s += text::format_number(lo);
   } else if (has_hi) {
     s += hi_open ? " < " : " <= ";
-    s += format_number(hi);
+    s += text::format_number(hi);
   }
   return s;
 }
@@ -127,7 +127,8 @@ double TableReader::to_number(std::string_view key, const toml::node& node,
     if (node.is_string()) got.append(" ").append(quoted_value(node));
     fail(key, "expected " + range.describe() + ", got " + got);
   }
-  if (!range.contains(x)) fail(key, "expected " + range.describe() + ", got " + format_number(x));
+  if (!range.contains(x))
+    fail(key, "expected " + range.describe() + ", got " + text::format_number(x));
   return x;
 }
 
@@ -258,7 +259,7 @@ std::vector<double> TableReader::numbers(std::string_view key, std::size_t n) {
     } else {
       fail(key, "expected " + expected + ", got " + quoted_value(element) + " in the array");
     }
-    if (!std::isfinite(x)) fail(key, "expected " + expected + ", got " + format_number(x));
+    if (!std::isfinite(x)) fail(key, "expected " + expected + ", got " + text::format_number(x));
     out.push_back(x);
     resolved.push_back(x);
   }

@@ -2,7 +2,7 @@
 
 #include <cstdio>
 
-#include "io/text.h"
+#include "text/numbers.h"
 
 namespace qs::io {
 namespace {
@@ -12,7 +12,7 @@ template <class T, class F>
 void append_values(std::string& out, std::size_t count, F&& value_of) {
   for (std::size_t i = 0; i < count; ++i) {
     out += (i % 6 == 0) ? (i == 0 ? "" : "\n") : " ";
-    append_number(out, static_cast<T>(value_of(i)));
+    text::append_number(out, static_cast<T>(value_of(i)));
   }
   out += '\n';
 }
@@ -189,7 +189,7 @@ std::string pvd_collection(const std::vector<FrameRecord>& frames) {
   out += "  <Collection>\n";
   for (std::size_t i = 0; i < frames.size(); ++i) {
     std::string time;
-    append_number(time, frames[i].time);
+    text::append_number(time, frames[i].time);
     out += "    <DataSet timestep=\"" + time + "\" part=\"0\" file=\"" + particles_frame_name(i) +
            "\"/>\n";
     out += "    <DataSet timestep=\"" + time + "\" part=\"1\" file=\"" + contacts_frame_name(i) +

@@ -1,24 +1,19 @@
 #include "qs/study/study.h"
 
 #include <algorithm>
-#include <cmath>
 #include <cstdio>
-#include <fstream>
-#include <sstream>
 
+#include "analysis/runs_table.h"
 #include "io/checkpoint.h"
-#include "io/files.h"
 #include "io/image.h"
-#include "io/text.h"
+#include "text/csv.h"
+#include "text/files.h"
+#include "text/json.h"
 
 namespace qs::study {
 namespace fs = std::filesystem;
 
 namespace {
-
-std::string number(double x) {
-  return io::format_number(x);
-}
 
 std::string force_label(double f) {
   char buffer[32];
@@ -38,54 +33,22 @@ World read_world(const fs::path& file) {
   return io::restore_world(io::read_checkpoint(file));
 }
 
-std::string read_all(const fs::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-struct JsonObject {
-  std::string text = "{\n";
-  bool first = true;
-  void key(const char* k) {
-    text += first ? "  \"" : ",\n  \"";
-    text += k;
-    text += "\": ";
-    first = false;
-  }
-  void add(const char* k, double v) {
-    key(k);
-    text += std::isfinite(v) ? number(v) : "null";
-  }
-  void add(const char* k, bool v) {
-    key(k);
-    text += v ? "true" : "false";
-  }
-  void add(const char* k, const std::string& v) {
-    key(k);
-    text += "\"" + io::json_escape(v) + "\"";
-  }
-  std::string done() { return text + "\n}\n"; }
-};
-
-std::string sample_summary(std::uint64_t seed, const prep::PrepareReport& r, double nu_min,
-                           const std::string& label) {
-  JsonObject j;
-  j.add("seed", static_cast<double>(seed));
-  j.add("density_label", label);
-  j.add("particles", static_cast<double>(r.final_particles));
-  j.add("removed", static_cast<double>(r.removed));
-  j.add("volume_fraction", r.final.bulk);
-  j.add("volume_fraction_whole", r.final.whole);
-  j.add("volume_fraction_before_removal", r.settled.bulk);
-  j.add("volume_fraction_minimal", nu_min);
-  j.add("bond_number", r.bond_number);
-  j.add("cohesive_force", r.cohesion_force);
+text::Json sample_summary(std::uint64_t seed, const prep::PrepareReport& r, double nu_min,
+                          const std::string& label) {
+  text::Json j = {{"seed", seed},
+                  {"density_label", label},
+                  {"particles", r.final_particles},
+                  {"removed", r.removed},
+                  {"volume_fraction", r.final.bulk},
+                  {"volume_fraction_whole", r.final.whole},
+                  {"volume_fraction_before_removal", r.settled.bulk},
+                  {"volume_fraction_minimal", nu_min},
+                  {"bond_number", r.bond_number},
+                  {"cohesive_force", r.cohesion_force}};
   // The maximal sample of a seed is checked as the "max" density, in its own folder.
-  if (label != "maximal") j.add("stable_after_removal", r.stable_after_removal);
-  j.add("seconds_total", r.seconds_total);
-  return j.done();
+  if (label != "maximal") j["stable_after_removal"] = r.stable_after_removal;
+  j["seconds_total"] = r.seconds_total;
+  return j;
 }
 
 // One seed: the maximal sample, the minimal fraction, and every requested density.
@@ -104,7 +67,7 @@ void prepare_seed_task(const StudySpec& spec, std::uint64_t seed, const fs::path
   const double nu_min = prep::measure_volume_fraction(minimal).bulk;
   io::write_png(folder / "fig1b.png", minimal, io::ImageField::bonds, 900, view);
   write_world(folder / "sample.qsc", maximal, spec);
-  io::write_file_atomic(folder / "summary.json", sample_summary(seed, report, nu_min, "maximal"));
+  text::write_json_file(folder / "summary.json", sample_summary(seed, report, nu_min, "maximal"));
 
   std::string rows;
   for (const DensitySpec& d : spec.densities) {
@@ -118,42 +81,48 @@ void prepare_seed_task(const StudySpec& spec, std::uint64_t seed, const fs::path
     rd.removed = 0;
     prep::finish_sample(sample, pd, rd);
     write_world(dir / "sample.qsc", sample, spec);
-    io::write_file_atomic(dir / "summary.json", sample_summary(seed, rd, nu_min, d.label));
-    rows += std::to_string(seed) + "," + d.label + "," + number(rd.final.bulk) + "," +
-            std::to_string(rd.final_particles) + "," + std::to_string(rd.removed) + "," +
-            (rd.stable_after_removal ? "1" : "0") + "\n";
+    text::write_json_file(dir / "summary.json", sample_summary(seed, rd, nu_min, d.label));
+    rows += text::CsvRow()
+                .number(seed)
+                .text(d.label)
+                .number(rd.final.bulk)
+                .number(rd.final_particles)
+                .number(rd.removed)
+                .number(rd.stable_after_removal ? 1 : 0)
+                .line();
   }
-  io::write_file_atomic(folder / "densities.row", rows);
-  io::write_file_atomic(folder / "sample.row",
-                        std::to_string(seed) + "," + number(report.settled.bulk) + "," +
-                            number(nu_min) + "," + number(report.bond_number) + "\n");
+  text::write_file_atomic(folder / "densities.row", rows);
+  text::write_file_atomic(folder / "sample.row",
+                          analysis::format_sample_row({.sample_seed = seed,
+                                                       .volume_fraction_max = report.settled.bulk,
+                                                       .volume_fraction_min = nu_min,
+                                                       .bond_number = report.bond_number}));
 }
 
-std::string run_summary(const experiments::PenetrationResult& r, const DensitySpec& d,
-                        std::uint64_t seed, double x) {
-  JsonObject j;
-  j.add("density_label", d.label);
-  j.add("sample_seed", static_cast<double>(seed));
-  j.add("intruder_x", x);
-  j.add("force_over_cohesion", r.force_over_cohesion);
-  j.add("depth_weight_fraction", r.depth_weight_fraction);
-  j.add("average_velocity", r.has_plateau ? r.average_velocity : NAN);
-  j.add("average_velocity_error", r.has_plateau ? r.average_velocity_error : NAN);
-  j.add("has_plateau", r.has_plateau);
-  j.add("reached_floor", r.reached_floor);
-  j.add("stop", std::string(experiments::to_string(r.stop)));
-  j.add("bonds_broken", static_cast<double>(r.bonds_broken));
-  j.add("bonds_initial", static_cast<double>(r.bonds_initial));
-  j.add("volume_fraction", r.volume_fraction);
-  j.add("drive_force", r.drive_force);
-  j.add("cohesion_force", r.cohesion_force);
-  j.add("intruder_weight", r.intruder_weight);
-  j.add("depth", r.depth);
-  j.add("time", r.time);
-  j.add("steps", static_cast<double>(r.steps));
-  j.add("mean_sweeps", r.mean_sweeps);
-  j.add("seconds", r.seconds);
-  return j.done();
+text::Json run_summary(const experiments::PenetrationResult& r, const DensitySpec& d,
+                       std::uint64_t seed, double x) {
+  const auto if_plateau = [&](double v) { return r.has_plateau ? text::Json(v) : text::Json(); };
+  return {{"density_label", d.label},
+          {"sample_seed", seed},
+          {"intruder_x", x},
+          {"force_over_cohesion", r.force_over_cohesion},
+          {"depth_weight_fraction", r.depth_weight_fraction},
+          {"average_velocity", if_plateau(r.average_velocity)},
+          {"average_velocity_error", if_plateau(r.average_velocity_error)},
+          {"has_plateau", r.has_plateau},
+          {"reached_floor", r.reached_floor},
+          {"stop", experiments::to_string(r.stop)},
+          {"bonds_broken", r.bonds_broken},
+          {"bonds_initial", r.bonds_initial},
+          {"volume_fraction", r.volume_fraction},
+          {"drive_force", r.drive_force},
+          {"cohesion_force", r.cohesion_force},
+          {"intruder_weight", r.intruder_weight},
+          {"depth", r.depth},
+          {"time", r.time},
+          {"steps", r.steps},
+          {"mean_sweeps", r.mean_sweeps},
+          {"seconds", r.seconds}};
 }
 
 void penetration_task(const StudySpec& spec, const fs::path& out, const DensitySpec& d,
@@ -170,25 +139,37 @@ void penetration_task(const StudySpec& spec, const fs::path& out, const DensityS
   pp.intruder.x_fraction = spec.intruder_x[xi];
   const experiments::PenetrationResult r = experiments::run_penetration(sample, pp);
 
-  std::string series = "time,y,vy,depth_weight_fraction,bonds_broken,dt,sweeps\n";
+  std::string series = text::csv_header(
+      {"time", "y", "vy", "depth_weight_fraction", "bonds_broken", "dt", "sweeps"});
   for (const experiments::PenetrationSample& s : r.series) {
-    series += number(s.time) + "," + number(s.y) + "," + number(s.vy) + "," +
-              number(s.depth_weight_fraction) + "," + std::to_string(s.bonds_broken) + "," +
-              number(s.dt) + "," + std::to_string(s.sweeps) + "\n";
+    series += text::CsvRow()
+                  .number(s.time)
+                  .number(s.y)
+                  .number(s.vy)
+                  .number(s.depth_weight_fraction)
+                  .number(s.bonds_broken)
+                  .number(s.dt)
+                  .number(s.sweeps)
+                  .line();
   }
-  io::write_file_atomic(folder / "series.csv", series);
+  text::write_file_atomic(folder / "series.csv", series);
   io::write_png(folder / "final.png", r.world, io::ImageField::bonds, 700,
                 io::automatic_view(r.world));
-  io::write_file_atomic(folder / "summary.json", run_summary(r, d, seed, spec.intruder_x[xi]));
-  const std::string target = d.removal == prep::Removal::to_target ? number(d.target) : "";
-  io::write_file_atomic(folder / "run.row",
-                        d.label + "," + target + "," + number(r.volume_fraction) + "," +
-                            std::to_string(seed) + "," + number(spec.intruder_x[xi]) + "," +
-                            number(r.force_over_cohesion) + "," + number(r.depth_weight_fraction) +
-                            "," + (r.has_plateau ? number(r.average_velocity) : std::string()) +
-                            "," + (r.has_plateau ? "1" : "0") + "," +
-                            (r.reached_floor ? "1" : "0") + "," + std::to_string(r.bonds_broken) +
-                            "," + fs::relative(folder, out).string() + "\n");
+  text::write_json_file(folder / "summary.json", run_summary(r, d, seed, spec.intruder_x[xi]));
+  analysis::RunRecord row;
+  row.density_label = d.label;
+  if (d.removal == prep::Removal::to_target) row.target_volume_fraction = d.target;
+  row.volume_fraction = r.volume_fraction;
+  row.sample_seed = seed;
+  row.intruder_x = spec.intruder_x[xi];
+  row.force_over_cohesion = r.force_over_cohesion;
+  row.depth_weight_fraction = r.depth_weight_fraction;
+  if (r.has_plateau) row.average_velocity = r.average_velocity;
+  row.has_plateau = r.has_plateau;
+  row.reached_floor = r.reached_floor;
+  row.bonds_broken = r.bonds_broken;
+  row.run_dir = fs::relative(folder, out).string();
+  text::write_file_atomic(folder / "run.row", analysis::format_run_row(row));
 }
 
 }  // namespace
@@ -267,24 +248,21 @@ StudyOutcome run_study(const StudySpec& spec, const fs::path& out, const StudyOp
   if (sweep.rank != 0) return outcome;
 
   // Gather in grid order. Only complete tasks count: a failed run is missing, not half-counted.
-  std::string runs_csv =
-      "density_label,target_volume_fraction,volume_fraction,sample_seed,intruder_x,"
-      "force_over_cohesion,depth_weight_fraction,average_velocity,has_plateau,reached_floor,"
-      "bonds_broken,run_dir\n";
+  std::string runs_csv = analysis::runs_csv_header();
   for (const Task& t : runs) {
-    if (task_complete(t.folder)) runs_csv += read_all(t.folder / "run.row");
+    if (task_complete(t.folder)) runs_csv += text::read_file(t.folder / "run.row");
   }
-  std::string samples_csv = "sample_seed,volume_fraction_max,volume_fraction_min,bond_number\n";
-  std::string densities_csv =
-      "sample_seed,density_label,volume_fraction,particles,removed,stable\n";
+  std::string samples_csv = analysis::samples_csv_header();
+  std::string densities_csv = text::csv_header(
+      {"sample_seed", "density_label", "volume_fraction", "particles", "removed", "stable"});
   for (const Task& t : samples) {
     if (!task_complete(t.folder)) continue;
-    samples_csv += read_all(t.folder / "sample.row");
-    densities_csv += read_all(t.folder / "densities.row");
+    samples_csv += text::read_file(t.folder / "sample.row");
+    densities_csv += text::read_file(t.folder / "densities.row");
   }
-  io::write_file_atomic(out / "runs.csv", runs_csv);
-  io::write_file_atomic(out / "samples.csv", samples_csv);
-  io::write_file_atomic(out / "densities.csv", densities_csv);
+  text::write_file_atomic(out / "runs.csv", runs_csv);
+  text::write_file_atomic(out / "samples.csv", samples_csv);
+  text::write_file_atomic(out / "densities.csv", densities_csv);
   return outcome;
 }
 

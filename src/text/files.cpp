@@ -1,14 +1,16 @@
-#include "io/files.h"
+#include "text/files.h"
 
 #include <fcntl.h>
 #include <unistd.h>
 
 #include <cerrno>
 #include <cstring>
+#include <fstream>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 
-namespace qs::io {
+namespace qs::text {
 namespace {
 
 [[noreturn]] void fail(const std::filesystem::path& path, const char* what) {
@@ -47,4 +49,17 @@ void write_file_atomic(const std::filesystem::path& path, std::string_view bytes
   }
 }
 
-}  // namespace qs::io
+std::string read_file(const std::filesystem::path& path) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) {
+    throw std::runtime_error(path.string() + ": cannot read: it is a folder, expected a file");
+  }
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::runtime_error(path.string() + ": cannot read: " + std::strerror(errno));
+  std::ostringstream bytes;
+  bytes << in.rdbuf();
+  if (in.bad()) throw std::runtime_error(path.string() + ": cannot read: read error");
+  return bytes.str();
+}
+
+}  // namespace qs::text

@@ -1,10 +1,9 @@
-#include "io/text.h"
+#include "text/numbers.h"
 
 #include <charconv>
 #include <cmath>
-#include <cstdio>
 
-namespace qs::io {
+namespace qs::text {
 
 void append_number(std::string& out, double x) {
   if (std::isnan(x)) {
@@ -58,37 +57,4 @@ std::optional<std::int64_t> parse_int(std::string_view text) {
   return value;
 }
 
-std::string json_escape(std::string_view text) {
-  std::string out;
-  out.reserve(text.size());
-  for (const char c : text) {
-    switch (c) {
-      case '"':
-        out += "\\\"";
-        break;
-      case '\\':
-        out += "\\\\";
-        break;
-      case '\n':
-        out += "\\n";
-        break;
-      case '\r':
-        out += "\\r";
-        break;
-      case '\t':
-        out += "\\t";
-        break;
-      default:
-        if (static_cast<unsigned char>(c) < 0x20) {
-          char buffer[8];
-          std::snprintf(buffer, sizeof buffer, "\\u%04x", static_cast<unsigned>(c));
-          out += buffer;
-        } else {
-          out += c;
-        }
-    }
-  }
-  return out;
-}
-
-}  // namespace qs::io
+}  // namespace qs::text

@@ -1,6 +1,7 @@
-// Locale-independent number <-> text conversions shared by the readers and writers. Doubles are
-// written in the shortest form that reads back to the same bits (std::to_chars), so every text
-// output is deterministic and loses nothing.
+// Locale-independent number <-> text conversions shared by every reader and writer of the project
+// (scene and particle files, CSV tables, checkpoints' text, VTK). Doubles are written in the
+// shortest form that reads back to the same bits (std::to_chars), so every text output is
+// deterministic and loses nothing. JSON numbers are written by text/json.h.
 #pragma once
 
 #include <cstdint>
@@ -8,7 +9,7 @@
 #include <string>
 #include <string_view>
 
-namespace qs::io {
+namespace qs::text {
 
 // Appends the shortest round-trip text of x ("nan", "inf", "-inf" for non-finite values).
 void append_number(std::string& out, double x);
@@ -23,7 +24,4 @@ std::string format_number(double x);
 std::optional<double> parse_double(std::string_view text);
 std::optional<std::int64_t> parse_int(std::string_view text);
 
-// Escapes a string for a JSON string literal (without the quotes).
-std::string json_escape(std::string_view text);
-
-}  // namespace qs::io
+}  // namespace qs::text
