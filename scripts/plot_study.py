@@ -40,7 +40,7 @@ except ImportError as error:  # loud, so that CI without the packages fails
 matplotlib.rcParams["svg.hashsalt"] = "quicksand"
 matplotlib.rcParams["font.size"] = 10
 
-# The paper's numbers (docs/analysis.md table 1; /work/shared/MODEL.md section 7).
+# The paper's numbers (docs/analysis.md table 1; docs/model.md section 7).
 PAPER_NU_MAX = (0.428, 0.451)
 PAPER_NU_MIN = (0.327, 0.35)
 PAPER_THRESHOLD = 0.42  # F_thr / F_c at nu = 0.432

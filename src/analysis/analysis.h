@@ -1,4 +1,4 @@
-// The analysis of a penetration study (issue 6; docs/analysis.md): averages over samples with the
+// The analysis of a penetration study (docs/analysis.md): averages over samples with the
 // paper's probable error, the depth curves of [QS11] Fig. 2 and their collapse, the parabolic
 // force-velocity fits of Fig. 3 and the power law with a best threshold of Fig. 4. Pure functions
 // on plain numbers: no files, no World. Each throws AnalysisError on inputs it cannot analyse

@@ -1,4 +1,4 @@
-// Geometric ballistic deposition (MODEL.md section 3 (a)): each grain falls vertically at a
+// Geometric ballistic deposition (docs/model.md section 3 (a)): each grain falls vertically at a
 // uniform random x and sticks where it first touches the deposit or the floor, without rolling.
 #include <algorithm>
 #include <cmath>

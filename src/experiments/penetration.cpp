@@ -1,5 +1,6 @@
 // Intruder penetration (docs/experiments.md section 2): a large unbondable disc placed on the
-// surface of a bonded sample and driven down by a constant force F_d [QS11; MODEL.md section 4].
+// surface of a bonded sample and driven down by a constant force F_d
+// [QS11; docs/model.md section 4].
 #include "qs/experiments/penetration.h"
 
 #include <algorithm>

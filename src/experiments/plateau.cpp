@@ -1,16 +1,18 @@
 // The plateau (constant-velocity phase) of an intruder's trajectory, docs/experiments.md
 // section 2.4 (eqs. E2-E4). [QS11] describes three phases: acceleration, a velocity fluctuating
 // around a constant v_avg, and deceleration to rest; at small forces there is no constant phase.
-// Its figure files (ypos_fit_*) suggest v_avg is the slope of a fit to y(t) [MODEL.md section 4].
+// Its figure files (ypos_fit_*) suggest that v_avg is the slope of a fit to y(t)
+// [docs/model.md section 4].
 //
 // Method: cut the trailing rest, resample y on a uniform grid of `bins` intervals, take the bin
 // velocities, and search every run of consecutive bins for the longest one in which (a) every
 // velocity lies within +-tolerance of the run mean, (b) a quadratic fitted to the velocities
 // changes by at most trend_tolerance x the mean across the run, in its linear and in its
 // quadratic part, and (c) the run is long enough. Tried and rejected: a window where the velocity
-// stays within +-tolerance alone (MODEL.md's first idea) accepts the last part of a steadily
-// accelerating curve, and a linear trend test alone accepts the top of an acceleration that turns
-// straight into deceleration (the small-force case); condition (b) rules out both.
+// stays within +-tolerance alone (the first idea of docs/model.md section 4) accepts the last part
+// of a steadily accelerating curve, and a linear trend test alone accepts the top of an
+// acceleration that turns straight into deceleration (the small-force case); condition (b) rules
+// out both.
 #include <algorithm>
 #include <cmath>
 #include <vector>

@@ -1,7 +1,7 @@
 // Pull-out with restored cohesion (docs/experiments.md section 3). [QS11], citing [PG09]: "in the
 // worst condition, when the cohesive force is completely restored, one could need a force up to
-// three times one's weight to get out". The protocol is MODEL.md section 5's proposal: after the
-// penetration, bond every closed contact, relax, then ramp an upward force slowly.
+// three times one's weight to get out". The protocol is docs/model.md section 5's proposal: after
+// the penetration, bond every closed contact, relax, then ramp an upward force slowly.
 #include <algorithm>
 #include <chrono>
 #include <cmath>

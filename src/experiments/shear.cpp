@@ -1,5 +1,5 @@
-// Direct shear at several depths (docs/experiments.md section 4). MODEL.md section 5 proposes a
-// velocity-driven band with free vertical motion; the engine's prescribed motion fixes both
+// Direct shear at several depths (docs/experiments.md section 4). docs/model.md section 5 proposes
+// a velocity-driven band with free vertical motion; the engine's prescribed motion fixes both
 // components, and a prescribed band would carry the overburden itself instead of passing it to
 // the shear plane, so the band is force-driven instead: a horizontal force, spread over its grains
 // by mass, doubles every T_2 until the band slides. The doubling ramp covers in a few tens of time

@@ -88,6 +88,56 @@ TEST(RunsTable, ErrorsNameTheLineAndColumn) {
   EXPECT_NE(message_of("").find("empty table"), std::string::npos);
 }
 
+// What the study writes (format_run_row, format_sample_row) reads back to the same records, bit
+// for bit, under the header the study writes.
+TEST(RunsTable, WhatTheStudyWritesReadsBackEqual) {
+  EXPECT_EQ(runs_csv_header(), header);
+  RunRecord a;
+  a.density_label = "nu0.43, \"odd\"";
+  a.target_volume_fraction = 0.43;
+  a.volume_fraction = 0.1 + 0.2;  // 0.30000000000000004
+  a.sample_seed = 18446744073709551615ULL;
+  a.intruder_x = 1.0 / 3.0;
+  a.force_over_cohesion = 2.17;
+  a.depth_weight_fraction = 1.827863318759615e-05;
+  a.average_velocity = -0.031;
+  a.has_plateau = true;
+  a.bonds_broken = 120;
+  a.run_dir = "runs/a,b";
+  RunRecord b;
+  b.density_label = "max";
+  b.volume_fraction = 0.44;
+  b.reached_floor = true;
+  const std::string text = runs_csv_header() + format_run_row(a) + format_run_row(b);
+  EXPECT_EQ(format_run_row(b), "max,,0.44,0,0,0,0,,0,1,0,\n");
+  const std::vector<RunRecord> back = parse_runs_csv(text, "runs.csv");
+  ASSERT_EQ(back.size(), 2u);
+  for (std::size_t i = 0; i < 2; ++i) {
+    const RunRecord& w = i == 0 ? a : b;
+    const RunRecord& r = back[i];
+    EXPECT_EQ(r.density_label, w.density_label);
+    EXPECT_EQ(r.target_volume_fraction, w.target_volume_fraction);
+    EXPECT_EQ(r.volume_fraction, w.volume_fraction);
+    EXPECT_EQ(r.sample_seed, w.sample_seed);
+    EXPECT_EQ(r.intruder_x, w.intruder_x);
+    EXPECT_EQ(r.force_over_cohesion, w.force_over_cohesion);
+    EXPECT_EQ(r.depth_weight_fraction, w.depth_weight_fraction);
+    EXPECT_EQ(r.average_velocity, w.average_velocity);
+    EXPECT_EQ(r.has_plateau, w.has_plateau);
+    EXPECT_EQ(r.reached_floor, w.reached_floor);
+    EXPECT_EQ(r.bonds_broken, w.bonds_broken);
+    EXPECT_EQ(r.run_dir, w.run_dir);
+  }
+  const SampleRecord s{7, 0.441, 0.1 + 0.2, 350.5};
+  const auto samples =
+      parse_samples_csv(samples_csv_header() + format_sample_row(s), "samples.csv");
+  ASSERT_EQ(samples.size(), 1u);
+  EXPECT_EQ(samples[0].sample_seed, 7u);
+  EXPECT_EQ(samples[0].volume_fraction_max, 0.441);
+  EXPECT_EQ(samples[0].volume_fraction_min, 0.1 + 0.2);
+  EXPECT_EQ(samples[0].bond_number, 350.5);
+}
+
 TEST(SamplesTable, ReadsAndRefusesDuplicateSeeds) {
   const std::string h = "sample_seed,volume_fraction_max,volume_fraction_min,bond_number\n";
   const auto s = parse_samples_csv(h + "1,0.441,0.344,350\n2,0.43,0.33,360\n", "samples.csv");

@@ -117,7 +117,8 @@ TEST(Deposition, GrainsTouchWithoutOverlapAndFormALooseDeposit) {
     pos.push_back(d.position);
     rad.push_back(d.radius);
   }
-  // Ballistic deposition of sticking discs is loose: MODEL.md measured 0.36-0.39 in the bulk.
+  // Ballistic deposition of sticking discs is loose: docs/model.md section 3 gives 0.36-0.39
+  // in the bulk.
   const VolumeFraction vf = measure_volume_fraction(pos, rad, p.width, 2.0, 5.0);
   EXPECT_GT(vf.bulk, 0.30);
   EXPECT_LT(vf.bulk, 0.45);

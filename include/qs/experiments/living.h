@@ -1,6 +1,6 @@
 // Tools shared by the living-quicksand experiments (docs/experiments.md section 1): the time-step
 // control that keeps the cohesive range resolved, rebuilding a world with other per-disc motion,
-// bond rights or fluid viscosity, grain statistics, and the Stokes-drag scaling of MODEL.md
+// bond rights or fluid viscosity, grain statistics, and the Stokes-drag scaling of docs/model.md
 // section 6. Experiments use the engine's public API only and never print.
 #pragma once
 
@@ -14,9 +14,9 @@ namespace qs::experiments {
 
 // Adaptive time step (docs/experiments.md eq. E5): before each step dt is chosen so that the
 // fastest disc, accelerated for one step by the largest external acceleration, moves at most
-// `step_fraction` d_c, then clamped to [dt_min, dt_max]. MODEL.md section 1.4: v dt <~ d_c / 5,
-// or a pair jumps out of the cohesive range within one step and the barrier F_c d_c becomes an
-// impulse.
+// `step_fraction` d_c, then clamped to [dt_min, dt_max]. docs/model.md section 1.4:
+// v dt <~ d_c / 5, or a pair jumps out of the cohesive range within one step and the barrier
+// F_c d_c becomes an impulse.
 struct TimeStepParams {
   double dt_max = 0.002;       // time; the preparation's step
   double dt_min = 1e-6;        // time
@@ -74,7 +74,7 @@ int count_bonds(const World& world);
 // simulation units for which the mean grain's terminal velocity under its buoyant weight, over
 // sqrt(g_eff <r>), equals that of a quartz sphere of radius `grain_radius` in water.
 struct FluidScaling {
-  double grain_radius = 50e-6;    // m: fine sand (MODEL.md section 6 proposes 50-100 um)
+  double grain_radius = 50e-6;    // m: fine sand (docs/model.md section 6 proposes 50-100 um)
   double solid_density = 2650.0;  // kg / m^3, quartz
   double fluid_density = 1000.0;  // kg / m^3, water
   double viscosity = 1.0e-3;      // Pa s, water at 20 C

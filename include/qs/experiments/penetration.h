@@ -1,5 +1,5 @@
 // Intruder penetration and pull-out in a living-quicksand sample (docs/experiments.md sections 2
-// and 3; [QS11]; MODEL.md sections 4 and 5). The sample is a World in CohesionMode::bonded, as
+// and 3; [QS11]; docs/model.md sections 4 and 5). The sample is a World in CohesionMode::bonded, as
 // prep::prepare_sample returns it.
 #pragma once
 
@@ -14,7 +14,7 @@ namespace qs::experiments {
 
 // The intruder: a disc with no bonds (can_bond = false), free to translate and rotate.
 struct IntruderParams {
-  double radius_factor = 5.0;   // R_I / <r>; 2.5 for grains of mean radius 0.5 [MODEL.md 4]
+  double radius_factor = 5.0;   // R_I / <r>; 2.5 for grains of mean radius 0.5 [docs/model.md §4]
   double density_factor = 1.0;  // rho_I / <rho>: the grain material
   double x_fraction = 0.5;      // x = x_min + x_fraction (x_max - x_min): mid-width
 };
@@ -25,8 +25,9 @@ int add_intruder(World& world, const IntruderParams& params);
 
 struct PenetrationParams {
   double force_over_cohesion = 1.0;  // F_d / F_c
-  // true: F_d is the total downward force, the intruder's buoyant weight included (MODEL.md 4
-  // reads the paper's run names that way): the push is F_d - W_I. false: push F_d plus weight.
+  // true: F_d is the total downward force, the intruder's buoyant weight included (docs/model.md
+  // section 4 reads the paper's run names that way): the push is F_d - W_I. false: push F_d plus
+  // weight.
   bool force_includes_weight = true;
   IntruderParams intruder;
   TimeStepParams time_step;

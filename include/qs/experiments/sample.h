@@ -14,7 +14,8 @@
 namespace qs::prep {
 
 // Grains dropped one at a time at uniform random x, falling vertically, sticking at first
-// contact with the deposit or the floor (MODEL.md section 3 (a)). Periodic in x over [0, width).
+// contact with the deposit or the floor (docs/model.md section 3 (a)). Periodic in x over
+// [0, width).
 struct DepositionParams {
   int grains = 600;
   double width = 24.0;      // length; periodic

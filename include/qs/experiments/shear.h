@@ -1,4 +1,4 @@
-// Shear strength against depth (docs/experiments.md section 4; MODEL.md section 5): a direct
+// Shear strength against depth (docs/experiments.md section 4; docs/model.md section 5): a direct
 // shear between a driven band and a fixed band at each depth, on the intact bonded sample and on
 // the collapsed one. Field data [QS11, GM09]: depth-independent before the collapse, Mohr-Coulomb
 // (growing with the overburden) after.
