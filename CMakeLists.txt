@@ -61,7 +61,7 @@ add_library(qs_experiments
   src/experiments/pullout.cpp
   src/experiments/shear.cpp
 )
-target_link_libraries(qs_experiments PUBLIC qs_engine)
+target_link_libraries(qs_experiments PUBLIC qs_engine PRIVATE qs_text)  # text: CSV tables
 
 add_subdirectory(src/text)
 add_subdirectory(src/io)

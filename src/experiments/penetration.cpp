@@ -9,6 +9,7 @@
 #include <numbers>
 
 #include "qs/experiments/prepare.h"
+#include "text/csv.h"
 
 namespace qs::experiments {
 namespace {
@@ -199,6 +200,23 @@ PenetrationResult run_penetration(const World& sample, const PenetrationParams& 
   r.world = std::move(world);
   r.seconds = std::chrono::duration<double>(Clock::now() - wall_start).count();
   return r;
+}
+
+std::string series_csv(const PenetrationResult& result) {
+  std::string csv = text::csv_header(
+      {"time", "y", "vy", "depth_weight_fraction", "bonds_broken", "dt", "sweeps"});
+  for (const PenetrationSample& s : result.series) {
+    csv += text::CsvRow()
+               .number(s.time)
+               .number(s.y)
+               .number(s.vy)
+               .number(s.depth_weight_fraction)
+               .number(s.bonds_broken)
+               .number(s.dt)
+               .number(s.sweeps)
+               .line();
+  }
+  return csv;
 }
 
 }  // namespace qs::experiments

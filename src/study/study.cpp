@@ -139,20 +139,7 @@ void penetration_task(const StudySpec& spec, const fs::path& out, const DensityS
   pp.intruder.x_fraction = spec.intruder_x[xi];
   const experiments::PenetrationResult r = experiments::run_penetration(sample, pp);
 
-  std::string series = text::csv_header(
-      {"time", "y", "vy", "depth_weight_fraction", "bonds_broken", "dt", "sweeps"});
-  for (const experiments::PenetrationSample& s : r.series) {
-    series += text::CsvRow()
-                  .number(s.time)
-                  .number(s.y)
-                  .number(s.vy)
-                  .number(s.depth_weight_fraction)
-                  .number(s.bonds_broken)
-                  .number(s.dt)
-                  .number(s.sweeps)
-                  .line();
-  }
-  text::write_file_atomic(folder / "series.csv", series);
+  text::write_file_atomic(folder / "series.csv", experiments::series_csv(r));
   io::write_png(folder / "final.png", r.world, io::ImageField::bonds, 700,
                 io::automatic_view(r.world));
   text::write_json_file(folder / "summary.json", run_summary(r, d, seed, spec.intruder_x[xi]));

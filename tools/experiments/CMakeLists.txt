@@ -1,2 +1,2 @@
 add_executable(qs_living_quicksand living_quicksand.cpp)
-target_link_libraries(qs_living_quicksand PRIVATE qs_experiments)
+target_link_libraries(qs_living_quicksand PRIVATE qs_experiments qs_text)

@@ -1,6 +1,7 @@
 // Driver for the long living-quicksand runs of docs/experiments.md (too long for the tests):
 // prepares one sample with prep::prepare_sample, then runs one task and prints Markdown rows;
-// time series and profiles go to CSV files under out=DIR.
+// time series and profiles go to CSV files under out=DIR (the project's CSV rule, src/text/csv.h:
+// numbers in the shortest form that reads back to the same double).
 //
 // usage: qs_living_quicksand TASK [key=value ...]
 //   TASK: penetrate  (forces=F1,F2,...; drag=1 adds the same runs with Stokes drag, 2: only)
@@ -12,6 +13,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <exception>
 #include <filesystem>
 #include <map>
 #include <sstream>
@@ -21,6 +23,8 @@
 #include "qs/experiments/penetration.h"
 #include "qs/experiments/prepare.h"
 #include "qs/experiments/shear.h"
+#include "text/csv.h"
+#include "text/files.h"
 
 namespace {
 
@@ -83,20 +87,11 @@ PenetrationParams penetration_params(const Options& o, double force) {
 }
 
 void write_series(const std::string& path, const PenetrationResult& r) {
-  FILE* f = std::fopen(path.c_str(), "w");
-  if (f == nullptr) return;
-  std::fprintf(f, "time,y,vy,depth_weight_fraction,bonds_broken,dt,sweeps\n");
-  for (const PenetrationSample& s : r.series) {
-    std::fprintf(f, "%.6g,%.9g,%.9g,%.6g,%ld,%.4g,%d\n", s.time, s.y, s.vy, s.depth_weight_fraction,
-                 s.bonds_broken, s.dt, s.sweeps);
-  }
-  std::fclose(f);
-  FILE* g = std::fopen((path + ".bonds.csv").c_str(), "w");
-  if (g == nullptr) return;
-  std::fprintf(g, "x,y\n");
+  text::write_file_atomic(path, series_csv(r));
+  std::string sites = text::csv_header({"x", "y"});
   for (const Vec2& s : r.broken_bond_sites)
-    std::fprintf(g, "%.6g,%.6g\n", s.x, s.y);
-  std::fclose(g);
+    sites += text::CsvRow().number(s.x).number(s.y).line();
+  text::write_file_atomic(path + ".bonds.csv", sites);
 }
 
 void print_penetration_header() {
@@ -167,13 +162,10 @@ int run_pull(const Options& o, const World& sample) {
       r.escaped ? "yes" : "no", r.pull_force_over_drive, r.pull_force_over_weight,
       r.pull_force_over_cohesion, r.bonds_restored, r.bonds_broken, r.relax_displacement, r.time,
       r.steps, r.seconds);
-  FILE* f = std::fopen((o.str("out") + "/pullout.csv").c_str(), "w");
-  if (f != nullptr) {
-    std::fprintf(f, "time,force,rise\n");
-    for (const PulloutSample& s : r.series)
-      std::fprintf(f, "%.6g,%.6g,%.6g\n", s.time, s.force, s.rise);
-    std::fclose(f);
-  }
+  std::string csv = text::csv_header({"time", "force", "rise"});
+  for (const PulloutSample& s : r.series)
+    csv += text::CsvRow().number(s.time).number(s.force).number(s.rise).line();
+  text::write_file_atomic(o.str("out") + "/pullout.csv", csv);
   return 0;
 }
 
@@ -187,12 +179,9 @@ int run_shear(const Options& o, const World& sample) {
   const ShearProfile after = measure_shear_profile(collapsed, sp);
   std::printf("collapse: bonds cleared %d, surface %.2f -> %.2f, relaxed %.1f, settled %s\n",
               c.bonds_cleared, c.surface_before, c.surface_after, c.time, c.settled ? "yes" : "no");
-  FILE* f = std::fopen((o.str("out") + "/shear_profiles.csv").c_str(), "w");
-  if (f != nullptr) {
-    std::fprintf(f,
-                 "sample,depth,depth_fraction,level,normal_stress,shear_strength,"
-                 "bonds_across,driven,fixed,failed,time,steps,bonds_broken\n");
-  }
+  std::string csv = text::csv_header({"sample", "depth", "depth_fraction", "level", "normal_stress",
+                                      "shear_strength", "bonds_across", "driven", "fixed", "failed",
+                                      "time", "steps", "bonds_broken"});
   std::printf(
       "| sample | depth | depth/H | sigma_v | tau | tau/sigma_v | bonds across | failed | "
       "time | s |\n|---|---|---|---|---|---|---|---|---|---|\n");
@@ -203,14 +192,24 @@ int run_shear(const Options& o, const World& sample) {
                   p.depth, p.depth_fraction, p.normal_stress, p.shear_strength,
                   p.normal_stress > 0 ? p.shear_strength / p.normal_stress : 0.0, p.bonds_across,
                   p.failed ? "yes" : "no", p.time, p.seconds);
-      if (f != nullptr) {
-        std::fprintf(f, "%s,%.6g,%.6g,%.6g,%.6g,%.6g,%d,%d,%d,%d,%.6g,%ld,%ld\n", name, p.depth,
-                     p.depth_fraction, p.level, p.normal_stress, p.shear_strength, p.bonds_across,
-                     p.driven, p.fixed, p.failed ? 1 : 0, p.time, p.steps, p.bonds_broken);
-      }
+      csv += text::CsvRow()
+                 .text(name)
+                 .number(p.depth)
+                 .number(p.depth_fraction)
+                 .number(p.level)
+                 .number(p.normal_stress)
+                 .number(p.shear_strength)
+                 .number(p.bonds_across)
+                 .number(p.driven)
+                 .number(p.fixed)
+                 .number(p.failed ? 1 : 0)
+                 .number(p.time)
+                 .number(p.steps)
+                 .number(p.bonds_broken)
+                 .line();
     }
   }
-  if (f != nullptr) std::fclose(f);
+  text::write_file_atomic(o.str("out") + "/shear_profiles.csv", csv);
   std::printf("shear total %.0f s\n",
               std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count());
   return 0;
@@ -234,12 +233,19 @@ int main(int argc, char** argv) {
     }
     o.kv[std::string(argv[i], static_cast<std::size_t>(eq - argv[i]))] = eq + 1;
   }
-  std::filesystem::create_directories(o.str("out"));
-  prep::PrepareReport report;
-  const World sample = make_sample(o, report);
-  if (task == "penetrate") return run_penetrate(o, sample);
-  if (task == "pullout") return run_pull(o, sample);
-  if (task == "shear") return run_shear(o, sample);
-  std::fprintf(stderr, "qs_living_quicksand: unknown task '%s'\n", task.c_str());
-  return 2;
+  if (task != "penetrate" && task != "pullout" && task != "shear") {
+    std::fprintf(stderr, "qs_living_quicksand: unknown task '%s'\n", task.c_str());
+    return 2;
+  }
+  try {
+    std::filesystem::create_directories(o.str("out"));
+    prep::PrepareReport report;
+    const World sample = make_sample(o, report);
+    if (task == "penetrate") return run_penetrate(o, sample);
+    if (task == "pullout") return run_pull(o, sample);
+    return run_shear(o, sample);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "qs_living_quicksand: %s\n", e.what());
+    return 1;
+  }
 }

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include "qs/experiments/analysis.h"
@@ -92,6 +93,11 @@ struct PenetrationResult {
 };
 
 PenetrationResult run_penetration(const World& sample, const PenetrationParams& params);
+
+// The run's time series as a CSV table (header and rows: time, y, vy, depth_weight_fraction,
+// bonds_broken, dt, sweeps) by the project's CSV rule (src/text/csv.h): the series.csv of a study's
+// run and of the long-run tool.
+std::string series_csv(const PenetrationResult& result);
 
 // Pull-out with restored cohesion (docs/experiments.md section 3): release the push, bond every
 // closed contact (World::bond_closed_contacts), relax, then pull upwards with a force that
