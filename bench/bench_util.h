@@ -9,8 +9,8 @@
 #include <vector>
 
 #include "io/error.h"
-#include "io/files.h"
 #include "io/particles.h"
+#include "io/scene.h"
 #include "qs/world.h"
 
 namespace qs::bench {
