@@ -53,6 +53,30 @@ TEST(Checkpoint, RestoredWorldContinuesIdentically) {
   EXPECT_EQ(hash_state(world.state()), hash_state(restored.state()));
 }
 
+// tests/io/data/checkpoint_v1.qsc: the pile fixture after 60 steps, written by format version 1
+// with these inputs and progress.
+TEST(Checkpoint, ReadsFormatVersion1) {
+  const Checkpoint c =
+      read_checkpoint(std::filesystem::path(QS_SOURCE_DIR) / "tests/io/data/checkpoint_v1.qsc");
+  EXPECT_EQ(hash_state(c.state), 0xb3da8fcb31ef9caaULL);
+  EXPECT_EQ(c.state.step, 60u);
+  EXPECT_EQ(c.scene_file, "pile.toml");
+  EXPECT_EQ(c.scene_text, test::pile_scene);
+  EXPECT_EQ(c.overrides, std::vector<std::string>{"solver.dt=0.01"});
+  EXPECT_EQ(c.body_index, std::vector<int>{40});
+  EXPECT_EQ(c.progress.series_bytes, 1234u);
+  EXPECT_EQ(c.progress.sweeps_total, 4567u);
+  EXPECT_EQ(c.progress.frames.size(), 2u);
+  EXPECT_EQ(c.progress.view[2], 11.0);
+  const Scene scene = test::make_scene();
+  EXPECT_TRUE(same_settings(c.def, scene.world));
+  // The restored world continues as the uninterrupted one.
+  World restored = restore_world(c);
+  for (int s = 0; s < 40; ++s)
+    restored.step();
+  EXPECT_EQ(hash_state(restored.state()), hash_state(test::make_world(scene, 100).state()));
+}
+
 std::string decode_error(const std::string& bytes) {
   try {
     decode_checkpoint(bytes, "run/checkpoint.qsc");
