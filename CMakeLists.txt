@@ -37,11 +37,18 @@ endif()
 
 add_library(qs_engine
   src/engine/broad_phase.cpp
+  src/engine/diagnostics.cpp
   src/engine/geometry.cpp
   src/engine/hash.cpp
   src/engine/solver.cpp
   src/engine/solver_fast.cpp
   src/engine/world.cpp
+  # the stages of World::step (src/engine/stages.h)
+  src/engine/contact_rows.cpp
+  src/engine/free_velocity.cpp
+  src/engine/solve.cpp
+  src/engine/bonds.cpp
+  src/engine/integrate.cpp
 )
 target_include_directories(qs_engine PUBLIC include)
 find_package(Threads REQUIRED)

@@ -77,8 +77,7 @@ int main(int argc, char** argv) {
       cpu.push_back(cpu_seconds() - c0);
       const qs::StepStats& st = world.last_stats();
       solve.push_back(st.seconds_solve);
-      total.push_back(st.seconds_broad_phase + st.seconds_contacts + st.seconds_solve +
-                      st.seconds_integrate);
+      total.push_back(st.seconds_step());
       rows = st.candidates;
     }
     const double m = median(solve);

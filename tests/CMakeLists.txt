@@ -5,8 +5,11 @@ add_executable(qs_engine_tests
   engine/contact_law_test.cpp
   engine/pile_test.cpp
   engine/solver_kernel_test.cpp
+  engine/world_test.cpp
 )
 target_link_libraries(qs_engine_tests PRIVATE qs_engine GTest::gtest_main)
+# broad_phase_test.cpp holds the engine's private cell list (src/engine/) to a brute-force oracle.
+target_include_directories(qs_engine_tests PRIVATE ${PROJECT_SOURCE_DIR}/src)
 gtest_discover_tests(qs_engine_tests DISCOVERY_TIMEOUT 60)
 
 add_executable(qs_experiments_tests

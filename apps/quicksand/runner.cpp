@@ -263,7 +263,7 @@ void RunOutputs::write_manifest(const std::string& status, const std::string& st
          ", \"kinetic_energy\": " + json_number(ke) +
          ", \"kinetic_energy_per_grain\": " + json_number(ke / static_cast<double>(dynamic)) +
          ", \"contacts\": " + std::to_string(stats.closed) +
-         ", \"bonds\": " + std::to_string(qs::io::count_bonds(state)) +
+         ", \"bonds\": " + std::to_string(qs::count_bonds(state)) +
          ", \"max_overlap_last_step\": " + json_number(stats.max_overlap) +
          ", \"max_overlap_run\": " + json_number(p.max_overlap) +
          ", \"sweeps_total\": " + std::to_string(p.sweeps_total) + ", \"sweeps_mean\": " +

@@ -1,13 +1,12 @@
 // Cell-list broad phase. Discs are binned into square-ish cells at least as wide as the largest
 // interaction distance (2 r_max + cutoff), so every candidate of a disc lies in the 3 x 3 block
 // of cells around its own. Output is sorted by (a, b), which the contact memory merge relies on.
-#include "qs/broad_phase.h"
+#include "broad_phase.h"
 
 #include <algorithm>
 #include <cmath>
 
 #include "geometry.h"
-#include "qs/world.h"
 
 namespace qs {
 namespace {

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 
+#include "qs/diagnostics.h"
+
 namespace qs::detail {
 
 double wall_gap(const WallDef& wall, Vec2 x, double r, Vec2* normal) {

@@ -1,7 +1,7 @@
 // Narrow phase: gaps and normals of disc-disc and disc-wall pairs (docs/theory.md eq. 1).
 #pragma once
 
-#include "qs/world.h"
+#include "qs/types.h"
 
 namespace qs::detail {
 

@@ -1,8 +1,8 @@
-// FNV-1a (64 bit) over every field that defines the state, field by field so that padding
-// bytes never enter the hash.
-#include <cstring>
-
-#include "qs/world.h"
+// FNV-1a (64 bit) over every field that defines the state (qs/fields.h), field by field so that
+// padding bytes never enter the hash: scalars as their bytes, a list as its length (std::size_t)
+// then its items, the generator as its two words.
+#include "qs/diagnostics.h"
+#include "qs/fields.h"
 
 namespace qs {
 namespace {
@@ -17,19 +17,24 @@ struct Fnv1a {
     }
   }
   template <class T>
-  void value(const T& v) {
-    bytes(&v, sizeof v);
+  requires std::is_arithmetic_v<T>
+  void add(const T& v) { bytes(&v, sizeof v); }
+  void add(Vec2 v) {
+    add(v.x);
+    add(v.y);
   }
-  void vec(const std::vector<double>& v) {
-    value(v.size());
-    bytes(v.data(), v.size() * sizeof(double));
+  void add(const Rng& rng) {
+    add(rng.state_word());
+    add(rng.increment_word());
   }
-  void vec(const std::vector<Vec2>& v) {
-    value(v.size());
-    for (const Vec2& x : v) {
-      value(x.x);
-      value(x.y);
-    }
+  void add(const ContactMemory& c) {
+    for_each_field(c, [this](const char*, const auto& field) { add(field); });
+  }
+  template <class T>
+  void add(const std::vector<T>& list) {
+    add(list.size());
+    for (const T& item : list)
+      add(item);
   }
 };
 
@@ -37,26 +42,7 @@ struct Fnv1a {
 
 std::uint64_t hash_state(const State& state) {
   Fnv1a f;
-  f.value(state.time);
-  f.value(state.step);
-  f.vec(state.position);
-  f.vec(state.angle);
-  f.vec(state.velocity);
-  f.vec(state.angular_velocity);
-  f.vec(state.force);
-  f.vec(state.torque);
-  f.value(state.contacts.size());
-  for (const ContactMemory& c : state.contacts) {
-    f.value(c.a);
-    f.value(c.b);
-    f.value(c.normal_force);
-    f.value(c.tangential_force);
-    f.value(c.rolling_torque);
-    f.value(c.closed_time);
-    f.value(c.bonded);
-  }
-  f.value(state.rng.state_word());
-  f.value(state.rng.increment_word());
+  for_each_field(state, [&f](const char*, const auto& field) { f.add(field); });
   return f.h;
 }
 

@@ -5,9 +5,9 @@
 #include <span>
 #include <vector>
 
-#include "qs/contact.h"
+#include "contact_row.h"
 #include "qs/rng.h"
-#include "qs/world.h"
+#include "qs/types.h"
 
 namespace qs::detail {
 

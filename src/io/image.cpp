@@ -119,17 +119,17 @@ void write_png(const std::filesystem::path& path, const World& world, ImageField
 
   // Per-disc value of the field.
   std::vector<double> value(n, 0.0);
-  const auto rows = world.rows();
+  const std::size_t solved = world.solved_contact_count();
   double max_force = 0.0;
-  for (std::size_t k = 0; k < rows.size() && k < state.contacts.size(); ++k) {
+  for (std::size_t k = 0; k < solved; ++k) {
     const ContactMemory& mem = state.contacts[k];
-    max_force = std::max(max_force, std::abs(rows[k].rn));
+    max_force = std::max(max_force, std::abs(mem.normal_force));
     if (field == ImageField::bonds) {
       value[mem.a] += mem.bonded;
       if (!mem.with_wall()) value[mem.b] += mem.bonded;
     } else if (field == ImageField::force) {
-      value[mem.a] += std::abs(rows[k].rn);
-      if (!mem.with_wall()) value[mem.b] += std::abs(rows[k].rn);
+      value[mem.a] += std::abs(mem.normal_force);
+      if (!mem.with_wall()) value[mem.b] += std::abs(mem.normal_force);
     }
   }
   if (field == ImageField::velocity) {
@@ -165,16 +165,17 @@ void write_png(const std::filesystem::path& path, const World& world, ImageField
   // Bonds (field bonds) or force chains (field force) as lines between centres.
   if (field == ImageField::bonds || field == ImageField::force) {
     cairo_set_line_cap(cr, CAIRO_LINE_CAP_ROUND);
-    for (std::size_t k = 0; k < rows.size() && k < state.contacts.size(); ++k) {
-      const ContactRow& row = rows[k];
+    for (std::size_t k = 0; k < solved; ++k) {
+      const ContactMemory& mem = state.contacts[k];
       double w = 0.0;
-      if (field == ImageField::bonds && state.contacts[k].bonded) w = 2.0 * pixel;
-      if (field == ImageField::force && max_force > 0.0 && row.rn > 0.0) {
-        w = 0.5 * model.radius[row.a] * row.rn / max_force;
+      if (field == ImageField::bonds && mem.bonded) w = 2.0 * pixel;
+      if (field == ImageField::force && max_force > 0.0 && mem.normal_force > 0.0) {
+        w = 0.5 * model.radius[mem.a] * mem.normal_force / max_force;
       }
       if (w <= 0.0) continue;
-      const Vec2 a = state.position[row.a];
-      const Vec2 b = a + (model.radius[row.a] + row.gap + row.rb) * row.n;
+      const SolvedContact contact = world.solved_contact(k);
+      const Vec2 a = state.position[mem.a];
+      const Vec2 b = a + contact.reach * contact.normal;
       cairo_set_source_rgb(cr, field == ImageField::bonds ? 0.75 : 0.1, 0.1, 0.1);
       cairo_set_line_width(cr, w);
       cairo_move_to(cr, a.x, a.y);

@@ -6,7 +6,6 @@
 
 #include "io/error.h"
 #include "io/text.h"
-#include "qs/broad_phase.h"
 #include "qs/rng.h"
 
 namespace qs::io {
@@ -216,34 +215,21 @@ World build_world(const Scene& scene, const DiscList& discs) {
     state.torque[i] = scene.bodies[k].torque;
   }
 
-  std::vector<CandidatePair> pairs;
-  CellList cells;
-  find_candidates(world.model(), state.position, 0.0, cells, pairs);
-  double worst = scene.max_initial_overlap;
-  const CandidatePair* worst_pair = nullptr;
-  for (const CandidatePair& p : pairs) {
-    Vec2 n;
-    const double overlap = -contact_gap(world.model(), state.position, p.a, p.b, &n);
-    if (overlap > worst) {
-      worst = overlap;
-      worst_pair = &p;
-    }
-  }
-  if (worst_pair != nullptr) {
-    const bool wall = (worst_pair->b & ContactMemory::wall_flag) != 0;
-    std::string other =
-        wall ? "walls[" + std::to_string(worst_pair->b & ~ContactMemory::wall_flag) + "]"
-             : discs.origin[worst_pair->b];
+  const Overlap worst = deepest_overlap(world.model(), state, scene.max_initial_overlap);
+  if (worst.found) {
+    const bool wall = (worst.b & ContactMemory::wall_flag) != 0;
+    std::string other = wall ? "walls[" + std::to_string(worst.b & ~ContactMemory::wall_flag) + "]"
+                             : discs.origin[worst.b];
     // Two discs of one generated block: name the second by its number only.
-    const std::string& first = discs.origin[worst_pair->a];
+    const std::string& first = discs.origin[worst.a];
     const std::size_t cut = first.rfind(" disc ");
     if (!wall && cut != std::string::npos && other.compare(0, cut + 1, first, 0, cut + 1) == 0) {
       other = other.substr(cut + 1) + " of the same block";
     }
     char amount[32];
-    std::snprintf(amount, sizeof amount, "%.6g", worst);
-    throw InputError(discs.origin[worst_pair->a] + ": initial overlap of " + amount + " with " +
-                     other + " (expected at most world.max_initial_overlap = " +
+    std::snprintf(amount, sizeof amount, "%.6g", worst.depth);
+    throw InputError(discs.origin[worst.a] + ": initial overlap of " + amount + " with " + other +
+                     " (expected at most world.max_initial_overlap = " +
                      format_number(scene.max_initial_overlap) + ")");
   }
   return world;

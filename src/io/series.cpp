@@ -14,13 +14,6 @@ std::string series_header(const Scene& scene) {
   return out + "\n";
 }
 
-std::size_t count_bonds(const State& state) {
-  std::size_t bonds = 0;
-  for (const ContactMemory& c : state.contacts)
-    bonds += c.bonded;
-  return bonds;
-}
-
 std::string series_row(const World& world, const StepStats& stats, const Scene& scene,
                        const std::vector<int>& body_index) {
   const State& state = world.state();

@@ -17,7 +17,4 @@ std::string series_header(const Scene& scene);
 std::string series_row(const World& world, const StepStats& stats, const Scene& scene,
                        const std::vector<int>& body_index);
 
-// Number of bonded contacts in the state.
-std::size_t count_bonds(const State& state);
-
 }  // namespace qs::io

@@ -67,10 +67,6 @@ void append_cells(std::string& out, const char* tag, std::size_t cells, std::siz
   out += std::string("      </") + tag + ">\n";
 }
 
-bool is_closed(const ContactRow& row) {
-  return row.rn > row.lower;
-}
-
 }  // namespace
 
 std::string particles_vtp(const World& world) {
@@ -79,10 +75,9 @@ std::string particles_vtp(const World& world) {
   const std::size_t n = model.disc_count();
   std::vector<int> coordination(n, 0);
   std::vector<int> bonds(n, 0);
-  const auto rows = world.rows();
-  for (std::size_t k = 0; k < rows.size() && k < state.contacts.size(); ++k) {
+  for (std::size_t k = 0; k < world.solved_contact_count(); ++k) {
     const ContactMemory& mem = state.contacts[k];
-    const int closed = is_closed(rows[k]) ? 1 : 0;
+    const int closed = world.solved_contact(k).active ? 1 : 0;
     coordination[mem.a] += closed;
     bonds[mem.a] += mem.bonded;
     if (!mem.with_wall()) {
@@ -127,42 +122,47 @@ std::string particles_vtp(const World& world) {
 }
 
 std::string contacts_vtp(const World& world) {
-  const Model& model = world.model();
   const State& state = world.state();
-  const auto rows = world.rows();
+  const std::vector<ContactMemory>& contacts = state.contacts;
   std::vector<std::size_t> shown;
-  for (std::size_t k = 0; k < rows.size() && k < state.contacts.size(); ++k) {
-    if (rows[k].rn != 0.0 || rows[k].rt != 0.0 || state.contacts[k].bonded) shown.push_back(k);
+  std::vector<SolvedContact> solved;
+  for (std::size_t k = 0; k < world.solved_contact_count(); ++k) {
+    const ContactMemory& c = contacts[k];
+    if (c.normal_force != 0.0 || c.tangential_force != 0.0 || c.bonded) {
+      shown.push_back(k);
+      solved.push_back(world.solved_contact(k));
+    }
   }
   std::vector<Vec2> points;
   points.reserve(2 * shown.size());
-  for (const std::size_t k : shown) {
-    const ContactRow& row = rows[k];
-    const Vec2 a = state.position[row.a];
+  for (std::size_t i = 0; i < shown.size(); ++i) {
+    const Vec2 a = state.position[contacts[shown[i]].a];
     // Along the normal, so periodic images and walls need no special case.
-    const double reach = model.radius[row.a] + row.gap + row.rb;
     points.push_back(a);
-    points.push_back(a + reach * row.n);
+    points.push_back(a + solved[i].reach * solved[i].normal);
   }
   std::string out;
   out.reserve(shown.size() * 200 + 1024);
   append_header(out, points.size(), 0, shown.size());
   out += "      <CellData Scalars=\"normal_force\">\n";
   open_array(out, "Float64", "normal_force", 1);
-  append_values<double>(out, shown.size(), [&](std::size_t i) { return rows[shown[i]].rn; });
+  append_values<double>(out, shown.size(),
+                        [&](std::size_t i) { return contacts[shown[i]].normal_force; });
   close_array(out);
   open_array(out, "Float64", "tangential_force", 1);
-  append_values<double>(out, shown.size(), [&](std::size_t i) { return rows[shown[i]].rt; });
+  append_values<double>(out, shown.size(),
+                        [&](std::size_t i) { return contacts[shown[i]].tangential_force; });
   close_array(out);
   open_array(out, "Float64", "rolling_torque", 1);
-  append_values<double>(out, shown.size(), [&](std::size_t i) { return rows[shown[i]].m; });
+  append_values<double>(out, shown.size(),
+                        [&](std::size_t i) { return contacts[shown[i]].rolling_torque; });
   close_array(out);
   open_array(out, "UInt8", "bonded", 1);
   append_values<std::int64_t>(out, shown.size(),
-                              [&](std::size_t i) { return state.contacts[shown[i]].bonded; });
+                              [&](std::size_t i) { return contacts[shown[i]].bonded; });
   close_array(out);
   open_array(out, "Float64", "gap", 1);
-  append_values<double>(out, shown.size(), [&](std::size_t i) { return rows[shown[i]].gap; });
+  append_values<double>(out, shown.size(), [&](std::size_t i) { return solved[i].gap; });
   close_array(out);
   out += "      </CellData>\n";
   append_points(out, points);

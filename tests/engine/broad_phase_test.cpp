@@ -1,4 +1,6 @@
-#include "qs/broad_phase.h"
+// The cell list is private to the engine (src/engine/broad_phase.h); this test holds it to the
+// brute-force oracle.
+#include "engine/broad_phase.h"
 
 #include <gtest/gtest.h>
 

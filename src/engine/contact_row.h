@@ -1,4 +1,5 @@
-// The hot per-contact record the solver works on (docs/theory.md sections 3 and 4).
+// The hot per-contact record the solver works on (docs/theory.md sections 3 and 4). Private to the
+// engine: World::solved_contact shows what the other layers need of it.
 #pragma once
 
 #include <cstdint>
@@ -37,5 +38,10 @@ struct ContactRow {
   double rt = 0.0;           // R_t (force)
   double m = 0.0;            // rolling torque M (force length)
 };
+
+// R_n above its lower bound: the contact carries load (SolvedContact::active, StepStats::closed).
+inline bool is_active(const ContactRow& row) {
+  return row.rn > row.lower;
+}
 
 }  // namespace qs

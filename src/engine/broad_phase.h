@@ -1,15 +1,14 @@
-// Cell-list broad phase (docs/theory.md section 5): O(N) per step.
+// Cell-list broad phase (docs/theory.md section 5): O(N) per step. Private to the engine
+// (qs::deepest_overlap asks it for the other layers).
 #pragma once
 
 #include <cstdint>
 #include <span>
 #include <vector>
 
-#include "qs/vec2.h"
+#include "qs/types.h"
 
 namespace qs {
-
-struct Model;
 
 // A candidate pair: disc a and disc b (b > a), or disc a and wall (b = wall_flag | w).
 struct CandidatePair {

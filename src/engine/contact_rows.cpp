@@ -1,0 +1,104 @@
+// Stage: contact rows. The broad phase finds the candidate pairs of eq. (15); each becomes a row
+// with its geometry, effective masses and bounds (docs/theory.md sections 3 and 4), and takes the
+// memory of its pair (warm-start forces, closed time, bond) from the last step, merged by key.
+#include <algorithm>
+#include <cmath>
+
+#include "qs/diagnostics.h"
+#include "stages.h"
+
+namespace qs::detail {
+
+// Candidate pairs, eq. (15): gap below d_c plus what can close within the step.
+void find_candidate_pairs(const Model& model, const State& state, StepScratch& scratch) {
+  const WorldDef& def = model.def;
+  const double dt = def.solver.dt;
+  const Material& material = def.material;
+  const bool cohesion_on = material.cohesion_force > 0.0 && material.cohesion_range > 0.0;
+  double speed_bound = 0.0;
+  for (std::uint32_t i = 0; i < model.disc_count(); ++i) {
+    double s = length(state.velocity[i]);
+    if (model.motion[i] == Motion::dynamic) {
+      s += dt * (length(def.gravity) * std::abs(model.gravity_scale[i]) +
+                 length(state.force[i]) / model.mass[i]);
+    }
+    speed_bound = std::max(speed_bound, s);
+  }
+  const double cutoff =
+      (cohesion_on ? material.cohesion_range : 0.0) + 4.0 * speed_bound * dt + def.solver.skin;
+  scratch.candidates.clear();
+  find_candidates(model, state.position, cutoff, scratch.cells, scratch.candidates);
+}
+
+// Contact rows: geometry, effective masses, bounds; memory carried over by key.
+void build_contact_rows(const Model& model, const State& state, StepScratch& scratch,
+                        StepStats& stats) {
+  const WorldDef& def = model.def;
+  const double dt = def.solver.dt;
+  const auto static_slot = static_cast<std::uint32_t>(model.disc_count());
+  const Material& material = def.material;
+  const bool cohesion_on = material.cohesion_force > 0.0 && material.cohesion_range > 0.0;
+  auto inverse_mass = [&](std::uint32_t i) {
+    return model.motion[i] == Motion::dynamic ? dt / (model.mass[i] + dt * model.drag[i]) : 0.0;
+  };
+  auto inverse_inertia = [&](std::uint32_t i) {
+    return model.motion[i] == Motion::dynamic
+               ? dt / (model.inertia[i] + dt * model.rotational_drag[i])
+               : 0.0;
+  };
+  std::vector<ContactRow>& rows = scratch.rows;
+  rows.clear();
+  scratch.next_memory.clear();
+  std::size_t old = 0;
+  const std::vector<ContactMemory>& memory = state.contacts;
+  double overlap_sum = 0.0;
+  int overlap_count = 0;
+  for (const CandidatePair& pair : scratch.candidates) {
+    ContactMemory mem;
+    mem.a = pair.a;
+    mem.b = pair.b;
+    const std::uint64_t key = mem.key();
+    while (old < memory.size() && memory[old].key() < key)
+      ++old;
+    if (old < memory.size() && memory[old].key() == key) mem = memory[old];
+
+    ContactRow row;
+    const bool wall = mem.with_wall();
+    row.a = pair.a;
+    row.b = wall ? static_slot : pair.b;
+    row.gap = contact_gap(model, state.position, pair.a, pair.b, &row.n);
+    row.ra = model.radius[pair.a];
+    row.rb = wall ? 0.0 : model.radius[pair.b];
+    row.wa = inverse_mass(row.a);
+    row.ia = inverse_inertia(row.a);
+    row.wb = wall ? 0.0 : inverse_mass(row.b);
+    row.ib = wall ? 0.0 : inverse_inertia(row.b);
+    if (row.wa + row.wb <= 0.0) continue;  // two bodies of infinite mass: nothing to solve
+    row.bias = std::max(row.gap, 0.0) / dt;
+    row.kn = 1.0 / (row.wa + row.wb);
+    row.kt = 1.0 / (row.wa + row.wb + row.ra * row.ra * row.ia + row.rb * row.rb * row.ib);
+    row.kr = row.ia + row.ib > 0.0 ? 1.0 / (row.ia + row.ib) : 0.0;
+    const bool cohesive = cohesion_on && can_bond(model, pair.a, pair.b) &&
+                          row.gap < material.cohesion_range &&
+                          (def.cohesion == CohesionMode::all_in_range || mem.bonded);
+    row.shift = cohesive ? material.cohesion_force : 0.0;
+    row.lower = -row.shift;
+    const double r_red = wall ? row.ra : row.ra * row.rb / (row.ra + row.rb);
+    row.rolling_arm = material.rolling_friction * r_red;
+    row.rn = mem.normal_force;
+    row.rt = mem.tangential_force;
+    row.m = mem.rolling_torque;
+    if (row.gap < 0.0) {
+      stats.max_overlap = std::max(stats.max_overlap, -row.gap);
+      overlap_sum -= row.gap;
+      ++overlap_count;
+    }
+    stats.cohesive += cohesive ? 1 : 0;
+    rows.push_back(row);
+    scratch.next_memory.push_back(mem);
+  }
+  stats.mean_overlap = overlap_count > 0 ? overlap_sum / overlap_count : 0.0;
+  stats.candidates = static_cast<int>(rows.size());
+}
+
+}  // namespace qs::detail

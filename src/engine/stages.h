@@ -1,0 +1,46 @@
+// The stages of World::step (docs/theory.md section 2), one file each, in the order they run:
+//   contact_rows.cpp   candidate pairs (eq. 15), then one row per pair with the memory carried over
+//   free_velocity.cpp  free velocities (eq. 5)
+//   solve.cpp          warm start and sweeps with the kernel of the settings (eqs. 8-14)
+//   bonds.cpp          contact memory from the solved rows and the bond life cycle (section 3.2)
+//   integrate.cpp      positions from the new velocities (eq. 7), time, kinetic energy
+// Each reads the Model, the State and the scratch the stages before it left.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "broad_phase.h"
+#include "contact_row.h"
+#include "qs/types.h"
+
+namespace qs::detail {
+
+// Per-step buffers of a World, rebuilt every step (their contents never carry over into a
+// result); kept to reuse their memory.
+struct StepScratch {
+  std::vector<CandidatePair> candidates;  // sorted by (a, b)
+  CellList cells;
+  std::vector<ContactRow> rows;            // one per candidate of finite total mass
+  std::vector<ContactMemory> next_memory;  // aligned with rows; becomes State::contacts
+  std::vector<BodyVelocity> velocity;      // (discs + 1): the last slot is the walls' static one
+  std::vector<std::uint32_t> order;        // the reference kernel's visiting order
+};
+
+// Whether a pair may carry a bond: both its discs may (a wall always may).
+inline bool can_bond(const Model& model, std::uint32_t a, std::uint32_t b) {
+  return model.can_bond[a] && ((b & ContactMemory::wall_flag) != 0 || model.can_bond[b]);
+}
+
+void find_candidate_pairs(const Model& model, const State& state, StepScratch& scratch);
+void build_contact_rows(const Model& model, const State& state, StepScratch& scratch,
+                        StepStats& stats);
+void compute_free_velocities(const Model& model, const State& state, StepScratch& scratch);
+// Draws the sweep orders from state.rng.
+void solve_contacts(const Model& model, State& state, StepScratch& scratch, StepStats& stats);
+// Moves the new memory into state.contacts.
+void update_contact_memory(const Model& model, State& state, StepScratch& scratch,
+                           StepStats& stats);
+void integrate(const Model& model, State& state, const StepScratch& scratch, StepStats& stats);
+
+}  // namespace qs::detail
