@@ -71,34 +71,6 @@ double floor_height(const World& world) {
   return 0.0;
 }
 
-World rebuild_world(const World& world, const WorldDef& def, std::span<const Motion> motion,
-                    std::span<const std::uint8_t> can_bond) {
-  const Model& m = world.model();
-  const State& s = world.state();
-  World out(def);
-  for (const WallDef& w : m.walls)
-    out.add_wall(w);
-  for (std::size_t i = 0; i < m.disc_count(); ++i) {
-    DiscDef d;
-    d.position = s.position[i];
-    d.radius = m.radius[i];
-    d.density = m.density[i];
-    d.angle = s.angle[i];
-    d.motion = motion.empty() ? m.motion[i] : motion[i];
-    d.can_bond = (can_bond.empty() ? m.can_bond[i] : can_bond[i]) != 0;
-    out.add_disc(d);
-  }
-  State& t = out.mutable_state();
-  t = s;
-  for (std::size_t i = 0; i < m.disc_count(); ++i) {
-    if (out.model().motion[i] == Motion::prescribed) {
-      t.velocity[i] = {};
-      t.angular_velocity[i] = 0.0;
-    }
-  }
-  return out;
-}
-
 int clear_bonds(World& world) {
   int cleared = 0;
   for (ContactMemory& c : world.mutable_state().contacts) {
@@ -107,13 +79,6 @@ int clear_bonds(World& world) {
     c.closed_time = 0.0;
   }
   return cleared;
-}
-
-int count_bonds(const World& world) {
-  int n = 0;
-  for (const ContactMemory& c : world.state().contacts)
-    n += c.bonded ? 1 : 0;
-  return n;
 }
 
 double field_terminal_velocity(const FluidScaling& f) {

@@ -98,10 +98,10 @@ PenetrationResult run_penetration(const World& sample, const PenetrationParams& 
   r.volume_fraction_whole = vf.whole;
   const GrainStats grains = grain_stats(sample);
 
-  WorldDef def = sample.model().def;
-  def.fluid_viscosity = p.fluid_viscosity;
-  World world =
-      p.fluid_viscosity != sample.model().def.fluid_viscosity ? rebuild_world(sample, def) : sample;
+  World world = sample;
+  if (p.fluid_viscosity != sample.model().def.fluid_viscosity) {
+    world.set_fluid_viscosity(p.fluid_viscosity);
+  }
   const std::vector<BondSite> initial = bond_sites(world);
   r.bonds_initial = static_cast<int>(initial.size());
   const int intruder = add_intruder(world, p.intruder);

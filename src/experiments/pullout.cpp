@@ -21,11 +21,7 @@ PulloutResult run_pullout(const PenetrationResult& pen, const PulloutParams& p) 
   const int intruder = pen.intruder;
   const auto k = static_cast<std::size_t>(intruder);
   World world = pen.world;
-  if (p.bond_intruder) {
-    std::vector<std::uint8_t> can_bond(world.model().can_bond);
-    can_bond[k] = 1;
-    world = rebuild_world(world, world.model().def, {}, can_bond);
-  }
+  if (p.bond_intruder) world.set_can_bond(intruder, true);
   const GrainStats grains = grain_stats(world, intruder);
   const Model& model = world.model();
 

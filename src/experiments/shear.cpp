@@ -63,7 +63,14 @@ ShearPoint measure_shear_at(const World& sample, const ShearParams& p, double de
   point.normal_stress = above / width;
   if (point.driven == 0 || band_mass <= 0.0) return point;
 
-  World world = rebuild_world(sample, m0.def, motion);
+  // The fixed band (and any disc prescribed already) is held at rest.
+  World world = sample;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (motion[i] != Motion::prescribed) continue;
+    world.set_motion(static_cast<int>(i), Motion::prescribed);
+    world.mutable_state().velocity[i] = {};
+    world.mutable_state().angular_velocity[i] = 0.0;
+  }
   const SolverSettings base = m0.def.solver;
   const double f0 = p.start_over_weight * above;
   const double limit = p.failure_displacement * d;

@@ -2,11 +2,10 @@
 // intruder stays near the surface at small F_d / F_c and sinks to the floor at large F_d / F_c,
 // bonds break in a channel around its path, the pull-out force with restored cohesion exceeds
 // the drive, and the shear strength of the intact network exceeds that of the collapsed one,
-// which grows with the overburden. Plus the tools: time-step control, rebuild, drag scaling.
+// which grows with the overburden. Plus the tools: time-step control, drag scaling.
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <numbers>
 
 #include "qs/experiments/penetration.h"
 #include "qs/experiments/prepare.h"
@@ -66,20 +65,6 @@ TEST(Tools, TimeStepKeepsTheFastestBondedDiscWithinAFifthOfTheRange) {
   const double dt = choose_time_step(w, p, 100.0);
   const double reach = 0.2 * w.model().def.material.cohesion_range;
   EXPECT_NEAR((10.0 + (100.0 + 1.0) * dt) * dt, reach, 1e-12 * reach);
-}
-
-TEST(Tools, RebuildKeepsTheStateAndFixesPrescribedDiscs) {
-  const World& s = small_sample();
-  std::vector<Motion> motion(s.model().motion);
-  motion[0] = Motion::prescribed;
-  WorldDef def = s.model().def;
-  def.fluid_viscosity = 0.1;
-  const World r = rebuild_world(s, def, motion);
-  EXPECT_EQ(r.model().motion[0], Motion::prescribed);
-  EXPECT_EQ(r.state().contacts, s.state().contacts);
-  EXPECT_EQ(r.state().position, s.state().position);
-  EXPECT_NEAR(r.model().drag[1], 6.0 * std::numbers::pi * 0.1 * s.model().radius[1], 1e-12);
-  EXPECT_EQ(count_bonds(r), count_bonds(s));
 }
 
 TEST(Tools, ScaledViscosityGivesTheFieldTerminalVelocity) {
@@ -195,7 +180,7 @@ TEST(Shear, IntactStrongerThanCollapsedWhichFollowsTheOverburden) {
   World collapsed = small_sample();
   const CollapseResult c = collapse_sample(collapsed, 40.0);
   EXPECT_GT(c.bonds_cleared, 0);
-  EXPECT_EQ(count_bonds(collapsed), 0);
+  EXPECT_EQ(count_bonds(collapsed.state()), 0u);
   EXPECT_LT(c.surface_after, c.surface_before);
   const ShearProfile after = measure_shear_profile(collapsed, p);
   ASSERT_EQ(intact.points.size(), 2u);

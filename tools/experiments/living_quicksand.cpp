@@ -67,7 +67,7 @@ World make_sample(const Options& o, prep::PrepareReport& report) {
       "bonds %d prepared in %.0f s\n",
       static_cast<int>(w.model().disc_count()), p.deposition.width, o.str("seed").c_str(),
       report.final.bulk, report.final.whole, report.cohesion_force, report.bond_number,
-      count_bonds(w), report.seconds_total);
+      static_cast<int>(count_bonds(w.state())), report.seconds_total);
   std::fflush(stdout);
   return w;
 }

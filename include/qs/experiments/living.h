@@ -1,11 +1,10 @@
 // Tools shared by the living-quicksand experiments (docs/experiments.md section 1): the time-step
-// control that keeps the cohesive range resolved, rebuilding a world with other per-disc motion,
-// bond rights or fluid viscosity, grain statistics, and the Stokes-drag scaling of MODEL.md
-// section 6. Experiments use the engine's public API only and never print.
+// control that keeps the cohesive range resolved, grain statistics, clearing the bonds, and the
+// Stokes-drag scaling of docs/model.md section 6. Experiments use the engine's public API only
+// and never print.
 #pragma once
 
 #include <cstdint>
-#include <span>
 #include <vector>
 
 #include "qs/world.h"
@@ -14,8 +13,8 @@ namespace qs::experiments {
 
 // Adaptive time step (docs/experiments.md eq. E5): before each step dt is chosen so that the
 // fastest disc, accelerated for one step by the largest external acceleration, moves at most
-// `step_fraction` d_c, then clamped to [dt_min, dt_max]. MODEL.md section 1.4: v dt <~ d_c / 5,
-// or a pair jumps out of the cohesive range within one step and the barrier F_c d_c becomes an
+// `step_fraction` d_c, then clamped to [dt_min, dt_max]. docs/model.md section 1.4: v dt <~ d_c /
+// 5, or a pair jumps out of the cohesive range within one step and the barrier F_c d_c becomes an
 // impulse.
 struct TimeStepParams {
   double dt_max = 0.002;       // time; the preparation's step
@@ -56,25 +55,15 @@ std::vector<double> disc_weights(const World& world);
 // Height of the floor: the first half-plane wall facing up (0 when there is none).
 double floor_height(const World& world);
 
-// A copy of `world` with another definition (e.g. a fluid viscosity, which the model bakes into
-// each disc when it is added) and, where the spans are not empty, other per-disc motion and bond
-// rights. The state (positions, velocities, contact memory and bonds, time) is carried over;
-// prescribed discs get zero velocity.
-World rebuild_world(const World& world, const WorldDef& def, std::span<const Motion> motion = {},
-                    std::span<const std::uint8_t> can_bond = {});
-
 // Clears every bond (the idealised perturbation of docs/experiments.md section 4: the whole
 // network collapses). Returns the number cleared.
 int clear_bonds(World& world);
-
-// Bonded contacts of the current state.
-int count_bonds(const World& world);
 
 // Stokes drag scaled to a field grain (docs/experiments.md section 5, eq. E9): the viscosity in
 // simulation units for which the mean grain's terminal velocity under its buoyant weight, over
 // sqrt(g_eff <r>), equals that of a quartz sphere of radius `grain_radius` in water.
 struct FluidScaling {
-  double grain_radius = 50e-6;    // m: fine sand (MODEL.md section 6 proposes 50-100 um)
+  double grain_radius = 50e-6;    // m: fine sand (docs/model.md section 6 proposes 50-100 um)
   double solid_density = 2650.0;  // kg / m^3, quartz
   double fluid_density = 1000.0;  // kg / m^3, water
   double viscosity = 1.0e-3;      // Pa s, water at 20 C
