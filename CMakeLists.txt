@@ -41,7 +41,13 @@ add_library(qs_engine
   src/engine/geometry.cpp
   src/engine/hash.cpp
   src/engine/solver.cpp
-  src/engine/solver_fast.cpp
+  # the optimised kernels (src/engine/fast_rows.h)
+  src/engine/fast_rows.cpp
+  src/engine/kernel_fast.cpp
+  src/engine/colouring.cpp
+  src/engine/kernel_coloured.cpp
+  src/engine/anderson.cpp
+  src/engine/kernel_domains.cpp
   src/engine/world.cpp
   # the stages of World::step (src/engine/stages.h)
   src/engine/contact_rows.cpp

@@ -26,9 +26,10 @@ SolveResult solve_rows(std::span<ContactRow> rows, std::span<BodyVelocity> veloc
                        const SolverSettings& settings, double friction, bool rolling, Rng& rng,
                        std::vector<std::uint32_t>& order);
 
-// The optimised kernels of SolverSettings::kernel (`fast`, `colored`; solver_fast.cpp). They read
-// and write the same rows and velocities as solve_rows and solve eqs. (8)-(14) to the same
-// tolerance; `relaxation` and `threads` come from the settings.
+// The optimised kernels of SolverSettings::kernel (`fast`, `colored`, `domains`; kernel_fast.cpp,
+// kernel_coloured.cpp, kernel_domains.cpp over the rows of fast_rows.h). They read and write the
+// same rows and velocities as solve_rows and solve eqs. (8)-(14) to the same tolerance;
+// `relaxation`, `threads`, `anderson` and `domains` come from the settings.
 SolveResult solve_rows_fast(std::span<ContactRow> rows, std::span<BodyVelocity> velocity,
                             const SolverSettings& settings, double friction, bool rolling,
                             Rng& rng);

@@ -1,0 +1,137 @@
+// Greedy graph colouring of the contact rows (src/engine/colouring.h), for the coloured kernel as
+// a whole and for the domain kernel list by list.
+#include "colouring.h"
+
+#include <bit>
+
+namespace qs::detail {
+namespace {
+
+// True for a side of a row that can move: a disc (index below `discs`; the shared static slot is
+// `discs`) of finite mass or inertia (prescribed discs have neither).
+inline bool movable(std::uint32_t body, double w, double i, std::size_t discs) {
+  return body < discs && (w != 0.0 || i != 0.0);
+}
+
+// Colours the rows rows[list[i]] greedily, visiting them in a random order, and appends them to
+// `out` grouped by colour, each colour in list order (a stable counting sort); begin gets the
+// offset in `out` of each colour's first row, and its end. A row's movable bodies are its discs
+// with finite mass; rows without a free colour among the 64 go to one last group (colour 64).
+// `masks` (colours used per disc) must be zero on entry and is left zero.
+void colour_list(std::span<const ContactRow> rows, std::span<const std::uint32_t> list,
+                 std::size_t discs, Rng& rng, std::vector<std::uint64_t>& masks,
+                 std::vector<std::uint32_t>& out, std::vector<std::uint32_t>& begin) {
+  const std::size_t m = list.size();
+  thread_local std::vector<std::uint32_t> order;
+  thread_local std::vector<std::uint8_t> colour;
+  order.resize(m);
+  for (std::uint32_t i = 0; i < m; ++i)
+    order[i] = i;
+  shuffle(order, rng);
+  colour.assign(m, 0);
+  int used = 0;
+  for (const std::uint32_t i : order) {
+    const ContactRow& r = rows[list[i]];
+    const bool ma = movable(r.a, r.wa, r.ia, discs), mb = movable(r.b, r.wb, r.ib, discs);
+    const std::uint64_t busy = (ma ? masks[r.a] : 0) | (mb ? masks[r.b] : 0);
+    const int c = busy == ~std::uint64_t{0} ? max_colours : std::countr_one(busy);
+    colour[i] = static_cast<std::uint8_t>(c);
+    if (c < max_colours) {
+      if (ma) masks[r.a] |= std::uint64_t{1} << c;
+      if (mb) masks[r.b] |= std::uint64_t{1} << c;
+    }
+    used = std::max(used, c + 1);
+  }
+  for (const std::uint32_t k : list) {
+    if (rows[k].a < discs) masks[rows[k].a] = 0;
+    if (rows[k].b < discs) masks[rows[k].b] = 0;
+  }
+  const std::uint32_t base = static_cast<std::uint32_t>(out.size());
+  begin.assign(static_cast<std::size_t>(used) + 1, 0);
+  for (std::size_t i = 0; i < m; ++i)
+    ++begin[colour[i] + 1u];
+  for (int c = 0; c < used; ++c)
+    begin[c + 1] += begin[c];
+  for (std::uint32_t& x : begin)
+    x += base;
+  std::vector<std::uint32_t> next(begin.begin(), begin.end() - 1);
+  out.resize(base + m);
+  for (std::size_t i = 0; i < m; ++i)
+    out[next[colour[i]]++] = list[i];
+}
+
+}  // namespace
+
+void colour_rows(std::span<const ContactRow> rows, std::size_t bodies, Rng& rng, Workspace& ws) {
+  const std::size_t n = rows.size();
+  ws.masks.assign(bodies, 0);
+  std::vector<std::uint32_t> all(n);
+  for (std::uint32_t k = 0; k < n; ++k)
+    all[k] = k;
+  ws.order.clear();
+  colour_list(rows, all, bodies - 1, rng, ws.masks, ws.order, ws.begin);
+  const std::size_t used = ws.begin.size() - 1;
+  ws.blocks.assign(used + 1, 0);
+  for (std::size_t c = 0; c < used; ++c) {
+    const std::uint32_t size = ws.begin[c + 1] - ws.begin[c];
+    ws.blocks[c + 1] = ws.blocks[c] + (size + rows_per_block - 1) / rows_per_block;
+  }
+  ws.block_sums.assign(2 * static_cast<std::size_t>(ws.blocks[used]), SweepSums{});
+}
+
+DomainPlan& domain_workspace() {
+  thread_local DomainPlan p;
+  return p;
+}
+
+void plan_domains(std::span<const ContactRow> rows, std::size_t discs, int domains, Rng& rng,
+                  DomainPlan& plan) {
+  const std::size_t n = rows.size();
+  const std::size_t lists = static_cast<std::size_t>(domains) + 1;
+  // owner[disc] = its domain: the domain of the first row (in memory order) it is the first
+  // movable body of; discs that are no row's first body join the domain of the disc before.
+  static thread_local std::vector<std::int32_t> owner;
+  owner.assign(discs, -1);
+  for (int d = 0; d < domains; ++d) {
+    const std::size_t k0 = n * static_cast<std::size_t>(d) / static_cast<std::size_t>(domains);
+    const std::size_t k1 = n * static_cast<std::size_t>(d + 1) / static_cast<std::size_t>(domains);
+    for (std::size_t k = k0; k < k1; ++k) {
+      const ContactRow& r = rows[k];
+      const std::uint32_t a = movable(r.a, r.wa, r.ia, discs) ? r.a : r.b;
+      if (a < discs && owner[a] < 0) owner[a] = d;
+    }
+  }
+  std::int32_t last = 0;
+  for (std::size_t i = 0; i < discs; ++i) {
+    if (owner[i] < 0)
+      owner[i] = last;
+    else
+      last = owner[i];
+  }
+  std::vector<std::vector<std::uint32_t>> list(lists);
+  for (std::uint32_t k = 0; k < n; ++k) {
+    const ContactRow& r = rows[k];
+    const std::int32_t da = movable(r.a, r.wa, r.ia, discs) ? owner[r.a] : -1;
+    const std::int32_t db = movable(r.b, r.wb, r.ib, discs) ? owner[r.b] : -1;
+    std::int32_t d = da >= 0 ? da : db;
+    if ((da >= 0 && db >= 0 && da != db) || d < 0) d = domains;  // boundary
+    list[static_cast<std::size_t>(d)].push_back(k);
+  }
+  plan.rng.clear();
+  for (std::size_t l = 0; l < lists; ++l) {
+    const std::uint64_t hi = rng.next_u32();
+    const std::uint64_t lo = rng.next_u32();
+    plan.rng.emplace_back((hi << 32) | lo);
+  }
+  // Each list coloured (colour_list) and packed after the ones before it.
+  static thread_local std::vector<std::uint64_t> masks;
+  masks.assign(discs, 0);
+  plan.begin.resize(lists);
+  plan.map.clear();
+  plan.map.reserve(n);
+  for (std::size_t l = 0; l < lists; ++l)
+    colour_list(rows, list[l], discs, plan.rng[l], masks, plan.map, plan.begin[l]);
+  plan.sums.assign(2 * lists, SweepSums{});
+}
+
+}  // namespace qs::detail

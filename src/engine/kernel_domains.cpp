@@ -1,0 +1,86 @@
+// The `domains` kernel: domain-wise Gauss-Seidel (docs/model.md section 8). The rows, in memory
+// (pair-key) order, are cut into `domains` runs (colouring.h, DomainPlan). A sweep visits every
+// domain's interior rows in a fresh random order, the domains concurrently (they share no movable
+// body), then the boundary rows in a fresh random order on one thread: two barriers a sweep. Each
+// domain and the boundary draw their orders from their own generator, seeded from State::rng at
+// the start of the solve, and the eq. (14) sums are added per domain in domain order, so the
+// result depends on `domains` but not on the number of threads.
+#include <algorithm>
+
+#include "colouring.h"
+#include "threads.h"
+
+namespace qs::detail {
+namespace {
+
+// One sweep of one list: its colours in a fresh random order, each colour's rows in memory order.
+template <bool kRolling, bool kCorrection>
+void sweep_list(Workspace& ws, const std::vector<std::uint32_t>& begin,
+                std::vector<std::uint32_t>& colour_order, Rng& rng, double friction, double omega,
+                SweepSums& sums) {
+  const std::size_t colours = begin.size() - 1;
+  if (colours == 0) return;
+  colour_order.resize(colours);
+  for (std::size_t c = 0; c < colours; ++c)
+    colour_order[c] = static_cast<std::uint32_t>(c);
+  shuffle(colour_order, rng);
+  FastRow* rows = ws.rows.data();
+  RollingRow* roll = kRolling ? ws.rolling.data() : nullptr;
+  FastBody* body = ws.bodies.data();
+  for (const std::uint32_t c : colour_order) {
+    for (std::uint32_t k = begin[c]; k < begin[c + 1]; ++k)
+      visit<kRolling, kCorrection>(rows[k], kRolling ? roll + k : nullptr, body, friction, omega,
+                                   sums);
+  }
+}
+
+template <bool kRolling, bool kCorrection>
+SolveResult run_domains(Workspace& ws, DomainPlan& plan, const SolverSettings& settings,
+                        double friction, int workers, int thread, SpinBarrier* barrier) {
+  const std::size_t lists = plan.begin.size();
+  const std::size_t domains = lists - 1;
+  std::vector<std::uint32_t> colour_order;
+  SolveResult result;
+  for (int sweep = 1; sweep <= settings.max_sweeps; ++sweep) {
+    SweepSums* sums = plan.sums.data() + static_cast<std::size_t>(sweep % 2) * lists;
+    for (std::size_t d = static_cast<std::size_t>(thread); d < domains;
+         d += static_cast<std::size_t>(workers)) {
+      SweepSums s;
+      sweep_list<kRolling, kCorrection>(ws, plan.begin[d], colour_order, plan.rng[d], friction,
+                                        settings.relaxation, s);
+      sums[d] = s;
+    }
+    if (barrier != nullptr) barrier->arrive_and_wait();
+    if (thread == 0) {
+      SweepSums s;
+      sweep_list<kRolling, kCorrection>(ws, plan.begin[domains], colour_order, plan.rng[domains],
+                                        friction, settings.relaxation, s);
+      sums[domains] = s;
+    }
+    if (barrier != nullptr) barrier->arrive_and_wait();
+    if (converged(settings, sweep, total_of(std::span<const SweepSums>(sums, lists)), result)) {
+      return result;
+    }
+  }
+  result.hit_cap = true;
+  return result;
+}
+
+}  // namespace
+
+SolveResult solve_rows_domains(std::span<ContactRow> rows, std::span<BodyVelocity> velocity,
+                               const SolverSettings& settings, double friction, bool rolling,
+                               Rng& rng) {
+  if (rows.empty()) return {};
+  Workspace& ws = workspace();
+  DomainPlan& plan = domain_workspace();
+  plan_domains(rows, velocity.size() - 1, std::max(1, settings.domains), rng, plan);
+  const int workers = std::clamp(settings.threads, 1, static_cast<int>(plan.begin.size()) - 1);
+  return solve_packed(rows, velocity, plan.map, settings, rolling, ws, [&]<bool kR, bool kC>() {
+    return run_on_threads(workers, [&](int thread, SpinBarrier* barrier) {
+      return run_domains<kR, kC>(ws, plan, settings, friction, workers, thread, barrier);
+    });
+  });
+}
+
+}  // namespace qs::detail
