@@ -7,6 +7,7 @@ add_library(quicksand_app
   progress.cpp
   resume_command.cpp
   run_command.cpp
+  run_progress.cpp
   runner.cpp
   prepare_command.cpp
   prepare_spec.cpp

@@ -159,8 +159,9 @@ void RunOutputs::write_checkpoint() {
   c.scene_text = setup_.scene_text;
   c.overrides = setup_.overrides;
   c.body_index = setup_.body_index;
-  c.progress = setup_.progress;
-  c.progress.wall_seconds = wall_seconds();
+  RunProgress progress = setup_.progress;
+  progress.wall_seconds = wall_seconds();
+  c.run_data = encode_run_progress(progress);
   qs::io::write_checkpoint(at(checkpoint_name), c);
 }
 
@@ -186,7 +187,7 @@ void RunOutputs::start_fresh() {
 
 void RunOutputs::start_resumed() {
   resumed_from_ = setup_.world.state().step;
-  const qs::io::RunProgress& p = setup_.progress;
+  const RunProgress& p = setup_.progress;
   std::error_code ec;
   const auto size = fs::file_size(at(series_name), ec);
   if (ec || size < p.series_bytes) {
@@ -222,7 +223,7 @@ void RunOutputs::write_manifest(const std::string& status, const std::string& st
   const qs::World& world = setup_.world;
   const qs::State& state = world.state();
   const qs::StepStats& stats = world.last_stats();
-  const qs::io::RunProgress& p = setup_.progress;
+  const RunProgress& p = setup_.progress;
   const qs::io::OutputSpec& o = setup_.scene.output;
   const double wall = wall_seconds();
   const double steps = static_cast<double>(state.step);
@@ -323,13 +324,14 @@ RunSetup prepare_resume(const fs::path& folder) {
   }
   // The scene gives the settings (fields the checkpoint format predates included); they must
   // agree with what the checkpoint recorded.
-  if (!qs::io::same_settings(scene.world, c.def)) {
+  if (!qs::io::same_settings(scene.world, c)) {
     throw InputError(file.string() + ": the checkpoint's settings differ from its scene's");
   }
-  c.def = scene.world;
+  RunProgress progress = decode_run_progress(c.run_data, file.string());
+  c.model.def = scene.world;
   qs::World world = qs::io::restore_world(c);
-  return RunSetup{std::move(scene), std::move(world), c.body_index, folder,
-                  c.scene_text,     c.overrides,      c.progress,   true};
+  return RunSetup{std::move(scene), std::move(world), c.body_index,        folder,
+                  c.scene_text,     c.overrides,      std::move(progress), true};
 }
 
 bool run_finished(const RunSetup& setup) {
@@ -346,7 +348,7 @@ int execute_run(RunSetup& setup, const RunOptions& options) {
     outputs.start_fresh();
   }
   qs::World& world = setup.world;
-  qs::io::RunProgress& p = setup.progress;
+  RunProgress& p = setup.progress;
   const qs::io::StopSpec& stop = setup.scene.stop;
   const double grains = static_cast<double>(std::max<std::size_t>(1, dynamic_count(world.model())));
   Progress progress(options.progress, world.state().step, stop.steps, world.model().def.solver.dt);

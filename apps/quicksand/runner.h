@@ -13,6 +13,7 @@
 #include "io/scene.h"
 #include "progress.h"
 #include "qs/world.h"
+#include "run_progress.h"
 
 namespace quicksand {
 
@@ -32,7 +33,7 @@ struct RunSetup {
   std::filesystem::path folder;
   std::string scene_text;
   std::vector<std::string> overrides;
-  qs::io::RunProgress progress;  // empty for a fresh run
+  RunProgress progress;  // empty for a fresh run
   bool resumed = false;
 };
 

@@ -24,6 +24,7 @@ std::string contacts_vtp(const World& world);
 struct FrameRecord {
   std::uint64_t step = 0;
   double time = 0.0;
+  friend bool operator==(const FrameRecord&, const FrameRecord&) = default;
 };
 
 // File names of frame `index` relative to the run folder.

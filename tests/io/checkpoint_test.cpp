@@ -14,9 +14,7 @@ Checkpoint sample_checkpoint(const World& world) {
   c.scene_text = test::pile_scene;
   c.overrides = {"solver.dt=0.01"};
   c.body_index = {40};
-  c.progress.frames = {{0, 0.0}, {10, 0.1}};
-  c.progress.series_bytes = 1234;
-  c.progress.view = {-1, -1, 11, 13};
+  c.run_data = std::string("the command's own record\0of its outputs", 39);
   return c;
 }
 
@@ -28,12 +26,44 @@ TEST(Checkpoint, RoundTripIsBitExact) {
   const Checkpoint back = decode_checkpoint(encode_checkpoint(c), "test");
   EXPECT_TRUE(back.state == world.state());
   EXPECT_EQ(hash_state(back.state), hash_state(world.state()));
-  EXPECT_TRUE(back.progress == c.progress);
+  EXPECT_EQ(back.run_data, c.run_data);
   EXPECT_EQ(back.scene_text, c.scene_text);
   EXPECT_EQ(back.overrides, c.overrides);
   EXPECT_EQ(back.body_index, c.body_index);
-  EXPECT_TRUE(same_settings(back.def, world.model().def));
+  EXPECT_EQ(back.version, checkpoint_version);
+  EXPECT_TRUE(same_settings(world.model().def, back));
   EXPECT_EQ(encode_checkpoint(back), encode_checkpoint(c));
+}
+
+// Every solver setting is stored: the restored World is the captured one, kernel included.
+TEST(Checkpoint, StoresEverySolverSetting) {
+  const Scene scene = test::make_scene();
+  World world = test::make_world(scene, 30);
+  SolverSettings& s = world.mutable_def().solver;
+  s.kernel = SolverKernel::colored;
+  s.relaxation = 1.3;
+  s.threads = 3;
+  s.anderson = 4;
+  s.anderson_every = 2;
+  s.domains = 5;
+  const Checkpoint back = decode_checkpoint(encode_checkpoint(sample_checkpoint(world)), "t");
+  const SolverSettings& b = back.model.def.solver;
+  EXPECT_EQ(b.kernel, SolverKernel::colored);
+  EXPECT_EQ(b.relaxation, 1.3);
+  EXPECT_EQ(b.threads, 3);
+  EXPECT_EQ(b.anderson, 4);
+  EXPECT_EQ(b.anderson_every, 2);
+  EXPECT_EQ(b.domains, 5);
+  EXPECT_TRUE(same_settings(world.model().def, back));
+  WorldDef other = world.model().def;
+  other.solver.domains = 6;
+  EXPECT_FALSE(same_settings(other, back));
+  World restored = restore_world(back);
+  for (int k = 0; k < 20; ++k) {
+    world.step();
+    restored.step();
+  }
+  EXPECT_EQ(hash_state(world.state()), hash_state(restored.state()));
 }
 
 TEST(Checkpoint, RestoredWorldContinuesIdentically) {
@@ -54,27 +84,41 @@ TEST(Checkpoint, RestoredWorldContinuesIdentically) {
 }
 
 // tests/io/data/checkpoint_v1.qsc: the pile fixture after 60 steps, written by format version 1
-// with these inputs and progress.
+// (before the solver kernel and its settings were stored) with a run progress of 152 bytes.
+Checkpoint read_version_1() {
+  return read_checkpoint(std::filesystem::path(QS_SOURCE_DIR) / "tests/io/data/checkpoint_v1.qsc");
+}
+
 TEST(Checkpoint, ReadsFormatVersion1) {
-  const Checkpoint c =
-      read_checkpoint(std::filesystem::path(QS_SOURCE_DIR) / "tests/io/data/checkpoint_v1.qsc");
+  const Checkpoint c = read_version_1();
+  EXPECT_EQ(c.version, 1u);
   EXPECT_EQ(hash_state(c.state), 0xb3da8fcb31ef9caaULL);
   EXPECT_EQ(c.state.step, 60u);
   EXPECT_EQ(c.scene_file, "pile.toml");
   EXPECT_EQ(c.scene_text, test::pile_scene);
   EXPECT_EQ(c.overrides, std::vector<std::string>{"solver.dt=0.01"});
   EXPECT_EQ(c.body_index, std::vector<int>{40});
-  EXPECT_EQ(c.progress.series_bytes, 1234u);
-  EXPECT_EQ(c.progress.sweeps_total, 4567u);
-  EXPECT_EQ(c.progress.frames.size(), 2u);
-  EXPECT_EQ(c.progress.view[2], 11.0);
+  EXPECT_EQ(c.run_data.size(), 152u);
   const Scene scene = test::make_scene();
-  EXPECT_TRUE(same_settings(c.def, scene.world));
+  EXPECT_TRUE(same_settings(scene.world, c));
+  // The settings version 1 lacks take their defaults; a scene that sets them still matches.
+  EXPECT_EQ(c.model.def.solver.kernel, SolverSettings{}.kernel);
+  WorldDef colored = scene.world;
+  colored.solver.kernel = SolverKernel::colored;
+  EXPECT_TRUE(same_settings(colored, c));
+  colored.solver.dt = 0.02;
+  EXPECT_FALSE(same_settings(colored, c));
   // The restored world continues as the uninterrupted one.
   World restored = restore_world(c);
   for (int s = 0; s < 40; ++s)
     restored.step();
   EXPECT_EQ(hash_state(restored.state()), hash_state(test::make_world(scene, 100).state()));
+  // Written again, it is a version 2 checkpoint of the same contents.
+  const Checkpoint again = decode_checkpoint(encode_checkpoint(c), "again");
+  EXPECT_EQ(again.version, checkpoint_version);
+  EXPECT_TRUE(again.state == c.state);
+  EXPECT_EQ(again.run_data, c.run_data);
+  EXPECT_TRUE(same_settings(c.model.def, again));
 }
 
 std::string decode_error(const std::string& bytes) {
@@ -99,16 +143,22 @@ TEST(Checkpoint, DamagedFilesAreRejected) {
             "run/checkpoint.qsc: not a valid checkpoint: missing the QSCHECK header");
   std::string future = good;
   future[8] = 9;
-  EXPECT_EQ(decode_error(future),
-            "run/checkpoint.qsc: checkpoint format version 9, this quicksand reads version 1");
+  EXPECT_EQ(
+      decode_error(future),
+      "run/checkpoint.qsc: checkpoint format version 9, this quicksand reads versions 1 to 2");
 }
 
-// The format writes these types field by field; when one grows, extend checkpoint.cpp (and bump
+// The format writes these types field by field; when one grows, add the field to its list
+// (qs/fields.h for State and ContactMemory, src/io/checkpoint.cpp for the others, with a new
 // checkpoint_version), then update the size here.
 TEST(Checkpoint, EngineTypesHaveTheFieldsTheFormatKnows) {
-  EXPECT_EQ(sizeof(ContactMemory), 48u) << "ContactMemory changed: update src/io/checkpoint.cpp";
-  EXPECT_EQ(sizeof(State), 200u) << "State changed: update src/io/checkpoint.cpp";
+  EXPECT_EQ(sizeof(ContactMemory), 48u) << "ContactMemory changed: update qs/fields.h";
+  EXPECT_EQ(sizeof(State), 200u) << "State changed: update qs/fields.h";
   EXPECT_EQ(sizeof(WallDef), 56u) << "WallDef changed: update src/io/checkpoint.cpp";
+  EXPECT_EQ(sizeof(Material), 32u) << "Material changed: update src/io/checkpoint.cpp";
+  EXPECT_EQ(sizeof(SolverSettings), 80u) << "SolverSettings changed: update src/io/checkpoint.cpp";
+  EXPECT_EQ(sizeof(WorldDef), 184u) << "WorldDef changed: update src/io/checkpoint.cpp";
+  EXPECT_EQ(sizeof(ModelInputs), 304u) << "ModelInputs changed: update src/io/checkpoint.cpp";
 }
 
 }  // namespace
