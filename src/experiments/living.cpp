@@ -72,9 +72,8 @@ double floor_height(const World& world) {
 }
 
 int clear_bonds(World& world) {
-  int cleared = 0;
+  const auto cleared = static_cast<int>(count_bonds(world.state()));
   for (ContactMemory& c : world.mutable_state().contacts) {
-    cleared += c.bonded ? 1 : 0;
     c.bonded = 0;
     c.closed_time = 0.0;
   }

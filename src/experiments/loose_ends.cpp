@@ -54,7 +54,7 @@ ContactGraph closed_contact_graph(const World& world) {
   g.nodes = static_cast<int>(world.model().disc_count());
   g.wall_contacts.assign(g.nodes, 0);
   for (const ContactMemory& c : world.state().contacts) {
-    if (c.closed_time <= 0.0) continue;
+    if (!is_closed(c)) continue;
     if (c.with_wall()) {
       ++g.wall_contacts[c.a];
     } else {
