@@ -1,4 +1,4 @@
-// The quicksand workload (issue: performance, step 6): one penetration run on a prepared sample
+// The quicksand workload: one penetration run on a prepared sample
 // with each solver variant in turn, from the same sample, and what it cost.
 //
 // usage: qs_penetration_ab SAMPLE.qsc [--force 0.3] [--max-time 300] [--tol 1e-4] VARIANT...

@@ -1,6 +1,7 @@
 #include "io/series.h"
 
-#include "io/text.h"
+#include "text/csv.h"
+#include "text/numbers.h"
 
 namespace qs::io {
 
@@ -9,16 +10,9 @@ std::string series_header(const Scene& scene) {
       "time,step,kinetic_energy,contacts,candidates,bonds,sweeps,residual,max_overlap";
   for (const BodySpec& b : scene.bodies) {
     for (const char* column : {".x", ".y", ".vx", ".vy", ".omega"})
-      out += "," + b.name + column;
+      out += "," + text::csv_field(b.name + column);
   }
   return out + "\n";
-}
-
-std::size_t count_bonds(const State& state) {
-  std::size_t bonds = 0;
-  for (const ContactMemory& c : state.contacts)
-    bonds += c.bonded;
-  return bonds;
 }
 
 std::string series_row(const World& world, const StepStats& stats, const Scene& scene,
@@ -27,7 +21,7 @@ std::string series_row(const World& world, const StepStats& stats, const Scene& 
   std::string out;
   auto field = [&out](auto value) {
     if (!out.empty()) out += ',';
-    append_number(out, value);
+    text::append_number(out, value);
   };
   field(state.time);
   field(state.step);

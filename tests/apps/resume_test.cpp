@@ -1,4 +1,4 @@
-// The restart guarantee of issue 3: run 2N steps; run N, kill, resume to 2N; the states (hash)
+// The restart guarantee: run 2N steps; run N, kill, resume to 2N; the states (hash)
 // and every output (series.csv, series.pvd, each frame and image) are identical.
 #include <gtest/gtest.h>
 
