@@ -7,9 +7,9 @@
 
 #include "io/binary.h"
 #include "io/error.h"
-#include "text/files.h"
 #include "io/scene.h"
 #include "qs/fields.h"
+#include "text/files.h"
 
 namespace qs::io {
 namespace {
