@@ -53,6 +53,7 @@ add_library(qs_engine
   src/engine/contact_rows.cpp
   src/engine/free_velocity.cpp
   src/engine/solve.cpp
+  src/engine/work.cpp
   src/engine/bonds.cpp
   src/engine/integrate.cpp
 )
@@ -74,7 +75,7 @@ add_library(qs_experiments
   src/experiments/pullout.cpp
   src/experiments/shear.cpp
 )
-target_link_libraries(qs_experiments PUBLIC qs_engine PRIVATE qs_text)  # text: CSV tables
+target_link_libraries(qs_experiments PUBLIC qs_engine qs_text)  # text: CSV tables, summaries
 
 add_subdirectory(src/text)
 add_subdirectory(src/io)

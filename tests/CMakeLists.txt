@@ -6,6 +6,7 @@ add_executable(qs_engine_tests
   engine/pile_test.cpp
   engine/solver_kernel_test.cpp
   engine/world_test.cpp
+  engine/work_test.cpp
 )
 target_link_libraries(qs_engine_tests PRIVATE qs_engine GTest::gtest_main)
 # broad_phase_test.cpp holds the engine's private cell list (src/engine/) to a brute-force oracle.

@@ -187,6 +187,26 @@ struct State {
   friend bool operator==(const State&, const State&) = default;
 };
 
+// The work of every force over one step (docs/theory.md section 2.1): each force times the
+// mid-step velocity (v + v+)/2 times dt, summed over the discs or the contact rows. For the dynamic
+// discs, eq. (7c):
+//   kinetic energy after - kinetic_before = external + drag + cohesion + normal + tangential
+//                                           + rolling + prescribed
+// to round-off, converged or not. All in energy units (force length).
+struct StepWork {
+  double external = 0.0;        // gravity (buoyant) and the caller's forces and torques
+  double drag = 0.0;            // Stokes drag (<= 0)
+  double cohesion = 0.0;        // normal rows held at the cohesive bound R_n = -b F_c (< 0 opening)
+  double normal = 0.0;          // every other normal row: contacts and impacts
+  double tangential = 0.0;      // Coulomb rows (sliding, and the stopping of slip)
+  double rolling = 0.0;         // rolling rows
+  double prescribed = 0.0;      // done by prescribed discs through their contacts
+  double kinetic_before = 0.0;  // kinetic energy of the dynamic discs at the start of the step
+  double total() const {
+    return external + drag + cohesion + normal + tangential + rolling + prescribed;
+  }
+};
+
 // What one step did. Kept as data; the engine prints nothing.
 struct StepStats {
   int sweeps = 0;                        // NSGS sweeps used
@@ -204,16 +224,18 @@ struct StepStats {
   double max_overlap = 0.0;     // max(-gap) over rows at the start of the step (length)
   double mean_overlap = 0.0;    // mean(-gap) over overlapping rows (length)
   double kinetic_energy = 0.0;  // after the step
+  StepWork work;                // the work of every force over the step
   // Wall-clock time of each stage of World::step (seconds), in the order they run.
   double seconds_broad_phase = 0.0;    // candidate pairs
   double seconds_contacts = 0.0;       // contact rows and the memory carried over
   double seconds_free_velocity = 0.0;  // free velocities
   double seconds_solve = 0.0;          // warm start and sweeps
+  double seconds_work = 0.0;           // the work of the forces
   double seconds_bonds = 0.0;          // contact memory and bond life cycle
   double seconds_integrate = 0.0;      // positions, time, kinetic energy
   double seconds_step() const {
     return seconds_broad_phase + seconds_contacts + seconds_free_velocity + seconds_solve +
-           seconds_bonds + seconds_integrate;
+           seconds_work + seconds_bonds + seconds_integrate;
   }
 };
 

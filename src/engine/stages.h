@@ -2,6 +2,7 @@
 //   contact_rows.cpp   candidate pairs (eq. 15), then one row per pair with the memory carried over
 //   free_velocity.cpp  free velocities (eq. 5)
 //   solve.cpp          warm start and sweeps with the kernel of the settings (eqs. 8-14)
+//   work.cpp           the work of every force over the step (eqs. 7a-7c)
 //   bonds.cpp          contact memory from the solved rows and the bond life cycle (section 3.2)
 //   integrate.cpp      positions from the new velocities (eq. 7), time, kinetic energy
 // Each reads the Model, the State and the scratch the stages before it left.
@@ -38,6 +39,9 @@ void build_contact_rows(const Model& model, const State& state, StepScratch& scr
 void compute_free_velocities(const Model& model, const State& state, StepScratch& scratch);
 // Draws the sweep orders from state.rng.
 void solve_contacts(const Model& model, State& state, StepScratch& scratch, StepStats& stats);
+// Needs the State's velocities from the start of the step and the solved velocities.
+void account_work(const Model& model, const State& state, const StepScratch& scratch,
+                  StepStats& stats);
 // Moves the new memory into state.contacts.
 void update_contact_memory(const Model& model, State& state, StepScratch& scratch,
                            StepStats& stats);

@@ -173,6 +173,8 @@ void World::step() {
   stats_.seconds_free_velocity = timer.lap();
   detail::solve_contacts(model_, state_, scratch, stats_);
   stats_.seconds_solve = timer.lap();
+  detail::account_work(model_, state_, *scratch_, stats_);
+  stats_.seconds_work = timer.lap();
   detail::update_contact_memory(model_, state_, scratch, stats_);
   stats_.seconds_bonds = timer.lap();
   detail::integrate(model_, state_, scratch, stats_);

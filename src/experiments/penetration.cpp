@@ -54,6 +54,73 @@ std::vector<Vec2> broken_sites(const std::vector<BondSite>& initial, const World
   return broken;
 }
 
+// Kinetic energy of one disc, and of all dynamic discs but `skip`.
+double disc_kinetic_energy(const Model& m, const State& s, std::size_t i) {
+  return 0.5 * m.mass[i] * dot(s.velocity[i], s.velocity[i]) +
+         0.5 * m.inertia[i] * s.angular_velocity[i] * s.angular_velocity[i];
+}
+
+// Sums the work of the steps into a budget (eq. E11). The kinetic entries are set at the end
+// from the states, so that the residual checks the sum of the steps' work against them.
+class BudgetAccumulator {
+ public:
+  BudgetAccumulator(const World& world, int intruder) : intruder_(intruder) {
+    const Model& m = world.model();
+    const State& s = world.state();
+    const double fc = m.def.material.cohesion_force, dc = m.def.material.cohesion_range;
+    bond_energy_ = fc * dc;
+    kinetic_intruder_ = disc_kinetic_energy(m, s, static_cast<std::size_t>(intruder));
+    kinetic_grains_ = kinetic_energy(m, s) - kinetic_intruder_;
+  }
+  // Before each step: the intruder's velocity at its start.
+  void before_step(const World& world) {
+    const auto k = static_cast<std::size_t>(intruder_);
+    velocity_ = world.state().velocity[k];
+    spin_ = world.state().angular_velocity[k];
+  }
+  // After each step: its work (StepStats::work) into the sums.
+  void after_step(const World& world) {
+    const Model& m = world.model();
+    const State& s = world.state();
+    const auto k = static_cast<std::size_t>(intruder_);
+    const StepWork& w = world.last_stats().work;
+    const double dt = m.def.solver.dt;
+    const Vec2 load = s.force[k] + (m.mass[k] * m.gravity_scale[k]) * m.def.gravity;
+    const double drive = dt * (dot(load, 0.5 * (velocity_ + s.velocity[k])) +
+                               s.torque[k] * 0.5 * (spin_ + s.angular_velocity[k]));
+    sum_.drive += drive;
+    sum_.grain_gravity += w.external - drive;
+    cohesion_ -= w.cohesion;
+    sum_.rolling -= w.rolling;
+    sum_.sliding -= w.tangential;
+    sum_.impact -= w.normal;
+    sum_.drag -= w.drag;
+    broken_ += world.last_stats().bonds_broken;
+  }
+  // The budget from the start to now.
+  EnergyBudget budget(const World& world) const {
+    EnergyBudget b = sum_;
+    const Model& m = world.model();
+    const State& s = world.state();
+    const double intruder = disc_kinetic_energy(m, s, static_cast<std::size_t>(intruder_));
+    b.kinetic_intruder = intruder - kinetic_intruder_;
+    b.kinetic_grains = kinetic_energy(m, s) - intruder - kinetic_grains_;
+    b.bond_breaking = static_cast<double>(broken_) * bond_energy_;
+    b.cohesion_other = cohesion_ - b.bond_breaking;
+    return b;
+  }
+
+ private:
+  int intruder_;
+  double bond_energy_ = 0.0;
+  double kinetic_intruder_ = 0.0, kinetic_grains_ = 0.0;
+  Vec2 velocity_;
+  double spin_ = 0.0;
+  EnergyBudget sum_;
+  double cohesion_ = 0.0;
+  long broken_ = 0;
+};
+
 }  // namespace
 
 const char* to_string(StopReason reason) {
@@ -127,6 +194,7 @@ PenetrationResult run_penetration(const World& sample, const PenetrationParams& 
   const double floor_level =
       floor_height(world) + r.intruder_radius + p.floor_margin * 2.0 * grains.mean_radius;
   const std::vector<double> weights = disc_weights(world);
+  BudgetAccumulator budget(world, intruder);
 
   auto record = [&](const StepStats* st) {
     const State& s = world.state();
@@ -138,6 +206,7 @@ PenetrationResult run_penetration(const World& sample, const PenetrationParams& 
     x.bonds_broken = r.bonds_broken;
     x.dt = model.def.solver.dt;
     x.sweeps = st ? st->sweeps : 0;
+    x.energy = budget.budget(world);
     r.series.push_back(x);
   };
   const double base_tolerance = sample.model().def.solver.velocity_tolerance;
@@ -151,7 +220,9 @@ PenetrationResult run_penetration(const World& sample, const PenetrationParams& 
     set_time_step(world,
                   choose_time_step(world, p.time_step, std::abs(push) / model.mass[k], intruder),
                   base_tolerance);
+    budget.before_step(world);
     world.step();
+    budget.after_step(world);
     const StepStats& st = world.last_stats();
     ++r.steps;
     sweeps += st.sweeps;
@@ -195,6 +266,7 @@ PenetrationResult run_penetration(const World& sample, const PenetrationParams& 
   r.average_velocity = r.has_plateau ? -r.plateau.velocity : 0.0;
   r.average_velocity_error = r.has_plateau ? r.plateau.error : 0.0;
   r.broken_bond_sites = broken_sites(initial, world);
+  r.energy = budget.budget(world);
   r.time = s.time - t0;
   r.mean_sweeps = r.steps > 0 ? sweeps / static_cast<double>(r.steps) : 0.0;
   r.world = std::move(world);
@@ -204,8 +276,11 @@ PenetrationResult run_penetration(const World& sample, const PenetrationParams& 
 
 std::string series_csv(const PenetrationResult& result) {
   std::string csv = text::csv_header(
-      {"time", "y", "vy", "depth_weight_fraction", "bonds_broken", "dt", "sweeps"});
+      {"time", "y", "vy", "depth_weight_fraction", "bonds_broken", "dt", "sweeps", "energy_drive",
+       "energy_grain_gravity", "energy_kinetic", "energy_bond_breaking", "energy_cohesion_other",
+       "energy_rolling", "energy_sliding", "energy_impact", "energy_drag"});
   for (const PenetrationSample& s : result.series) {
+    const EnergyBudget& e = s.energy;
     csv += text::CsvRow()
                .number(s.time)
                .number(s.y)
@@ -214,9 +289,77 @@ std::string series_csv(const PenetrationResult& result) {
                .number(s.bonds_broken)
                .number(s.dt)
                .number(s.sweeps)
+               .number(e.drive)
+               .number(e.grain_gravity)
+               .number(e.kinetic_intruder + e.kinetic_grains)
+               .number(e.bond_breaking)
+               .number(e.cohesion_other)
+               .number(e.rolling)
+               .number(e.sliding)
+               .number(e.impact)
+               .number(e.drag)
                .line();
   }
   return csv;
+}
+
+text::Json summary_json(const PenetrationResult& r) {
+  const EnergyBudget& e = r.energy;
+  const double input = e.input();
+  const auto share = [&](double x) { return input > 0.0 ? x / input : 0.0; };
+  text::Json plateau = text::Json::object();
+  if (r.has_plateau) {
+    plateau = {{"t_begin", r.plateau.t_begin},
+               {"t_end", r.plateau.t_end},
+               {"bins", r.plateau.bins},
+               {"moving_time", r.plateau.moving_time},
+               {"fluctuation", r.plateau.fluctuation}};
+  }
+  const auto if_plateau = [&](double v) { return r.has_plateau ? text::Json(v) : text::Json(); };
+  return {{"force_over_cohesion", r.force_over_cohesion},
+          {"depth_weight_fraction", r.depth_weight_fraction},
+          {"average_velocity", if_plateau(r.average_velocity)},
+          {"average_velocity_error", if_plateau(r.average_velocity_error)},
+          {"has_plateau", r.has_plateau},
+          {"plateau", plateau},
+          {"reached_floor", r.reached_floor},
+          {"stop", to_string(r.stop)},
+          {"bonds_broken", r.bonds_broken},
+          {"bonds_formed", r.bonds_formed},
+          {"bonds_initial", r.bonds_initial},
+          {"volume_fraction", r.volume_fraction},
+          {"volume_fraction_whole", r.volume_fraction_whole},
+          {"drive_force", r.drive_force},
+          {"cohesion_force", r.cohesion_force},
+          {"intruder_weight", r.intruder_weight},
+          {"intruder_radius", r.intruder_radius},
+          {"depth", r.depth},
+          {"energy",
+           {{"drive", e.drive},
+            {"grain_gravity", e.grain_gravity},
+            {"kinetic_intruder", e.kinetic_intruder},
+            {"kinetic_grains", e.kinetic_grains},
+            {"bond_breaking", e.bond_breaking},
+            {"cohesion_other", e.cohesion_other},
+            {"rolling", e.rolling},
+            {"sliding", e.sliding},
+            {"impact", e.impact},
+            {"drag", e.drag},
+            {"residual", e.residual()},
+            {"closure", share(e.residual())},
+            {"shares",
+             {{"kinetic", share(e.kinetic_intruder + e.kinetic_grains)},
+              {"bond_breaking", share(e.bond_breaking)},
+              {"cohesion_other", share(e.cohesion_other)},
+              {"rolling", share(e.rolling)},
+              {"sliding", share(e.sliding)},
+              {"impact", share(e.impact)},
+              {"drag", share(e.drag)}}}}},
+          {"time", r.time},
+          {"steps", r.steps},
+          {"steps_capped", r.steps_capped},
+          {"mean_sweeps", r.mean_sweeps},
+          {"seconds", r.seconds}};
 }
 
 }  // namespace qs::experiments

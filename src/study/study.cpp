@@ -101,28 +101,9 @@ void prepare_seed_task(const StudySpec& spec, std::uint64_t seed, const fs::path
 
 text::Json run_summary(const experiments::PenetrationResult& r, const DensitySpec& d,
                        std::uint64_t seed, double x) {
-  const auto if_plateau = [&](double v) { return r.has_plateau ? text::Json(v) : text::Json(); };
-  return {{"density_label", d.label},
-          {"sample_seed", seed},
-          {"intruder_x", x},
-          {"force_over_cohesion", r.force_over_cohesion},
-          {"depth_weight_fraction", r.depth_weight_fraction},
-          {"average_velocity", if_plateau(r.average_velocity)},
-          {"average_velocity_error", if_plateau(r.average_velocity_error)},
-          {"has_plateau", r.has_plateau},
-          {"reached_floor", r.reached_floor},
-          {"stop", experiments::to_string(r.stop)},
-          {"bonds_broken", r.bonds_broken},
-          {"bonds_initial", r.bonds_initial},
-          {"volume_fraction", r.volume_fraction},
-          {"drive_force", r.drive_force},
-          {"cohesion_force", r.cohesion_force},
-          {"intruder_weight", r.intruder_weight},
-          {"depth", r.depth},
-          {"time", r.time},
-          {"steps", r.steps},
-          {"mean_sweeps", r.mean_sweeps},
-          {"seconds", r.seconds}};
+  text::Json j = {{"density_label", d.label}, {"sample_seed", seed}, {"intruder_x", x}};
+  j.update(experiments::summary_json(r));
+  return j;
 }
 
 void penetration_task(const StudySpec& spec, const fs::path& out, const DensitySpec& d,

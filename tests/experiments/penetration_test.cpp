@@ -140,6 +140,28 @@ TEST(Penetration, IntruderSinksToTheFloorAtLargeForce) {
   EXPECT_LT(r.series.back().y, r.series.front().y - 5.0);
 }
 
+// The energy budget of the deep run (docs/experiments.md eqs. E11-E12): its entries add up to the
+// input to round-off (the target is 1 %), the drive's work is F_d times the depth (it is a
+// constant vertical force; the mid-step velocities differ from the displacements by O(dt)),
+// every broken bond took F_c d_c, and the dissipation is spread over the contact laws.
+TEST(Penetration, EnergyBudgetCloses) {
+  const PenetrationResult& r = deep_run();
+  const EnergyBudget& e = r.energy;
+  EXPECT_LT(std::abs(e.residual()), 1e-9 * e.input());
+  EXPECT_NEAR(e.drive / (r.drive_force * r.depth), 1.0, 0.01);
+  const Material& m = small_sample().model().def.material;
+  EXPECT_DOUBLE_EQ(e.bond_breaking,
+                   static_cast<double>(r.bonds_broken) * m.cohesion_force * m.cohesion_range);
+  EXPECT_GT(e.grain_gravity, 0.0);  // the network fell
+  for (double dissipated : {e.rolling, e.sliding, e.impact})
+    EXPECT_GT(dissipated, 0.01 * e.input());
+  EXPECT_EQ(e.drag, 0.0);  // no fluid
+  // The series carries the budget so far: it starts at zero and ends at the summary's.
+  ASSERT_GE(r.series.size(), 2u);
+  EXPECT_EQ(r.series.front().energy.drive, 0.0);
+  EXPECT_DOUBLE_EQ(r.series.back().energy.drive, e.drive);
+}
+
 TEST(Penetration, BondsBreakInAChannelAroundThePath) {
   const PenetrationResult& r = deep_run();
   ASSERT_GT(r.broken_bond_sites.size(), 5u);

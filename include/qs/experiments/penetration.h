@@ -10,6 +10,7 @@
 #include "qs/experiments/analysis.h"
 #include "qs/experiments/living.h"
 #include "qs/world.h"
+#include "text/json.h"
 
 namespace qs::experiments {
 
@@ -44,6 +45,30 @@ struct PenetrationParams {
   PlateauParams plateau;
 };
 
+// Where the work of a penetration went (docs/experiments.md section 2.5, eqs. E11-E12), summed
+// over its steps from the work of every force (docs/theory.md section 2.1). Sources are the work
+// done on the system; every other entry is energy taken out of the motion (>= 0 when dissipated),
+// so that input() = drive + grain_gravity equals their sum up to residual() (round-off).
+struct EnergyBudget {
+  double drive = 0.0;          // the driving force on the intruder (push and weight), int F_d v dt
+  double grain_gravity = 0.0;  // gravity on the grains: their fall as the network gives way
+  double kinetic_intruder = 0.0;  // the intruder's kinetic energy now minus at the start
+  double kinetic_grains = 0.0;    // the grains' likewise
+  double bond_breaking = 0.0;     // F_c d_c for every bond broken
+  // The rest of the work against cohesion: bonds pulled open that did not break (or closed again,
+  // returning it), and the overshoot of the steps that carried a bond past d_c.
+  double cohesion_other = 0.0;
+  double rolling = 0.0;  // rolling friction at the contacts, sum |M omega_rel| dt
+  double sliding = 0.0;  // Coulomb friction, sum |R_t V_t| dt
+  double impact = 0.0;   // normal contact and impact forces (perfectly inelastic collisions)
+  double drag = 0.0;     // Stokes drag on the grains and the intruder
+  double input() const { return drive + grain_gravity; }
+  double residual() const {
+    return input() - (kinetic_intruder + kinetic_grains + bond_breaking + cohesion_other + rolling +
+                      sliding + impact + drag);
+  }
+};
+
 struct PenetrationSample {
   double time = 0.0;
   double y = 0.0;   // intruder centre height (length)
@@ -52,6 +77,7 @@ struct PenetrationSample {
   long bonds_broken = 0;  // cumulative
   double dt = 0.0;
   int sweeps = 0;
+  EnergyBudget energy;  // from the start to this sample
 };
 
 enum class StopReason : std::uint8_t { at_rest = 0, reached_floor = 1, max_time = 2 };
@@ -75,6 +101,7 @@ struct PenetrationResult {
   long bonds_broken = 0;
   long bonds_formed = 0;
   int bonds_initial = 0;
+  EnergyBudget energy;                 // over the whole run
   double volume_fraction = 0.0;        // bulk fraction of the sample (docs/preparation.md)
   double volume_fraction_whole = 0.0;  // whole-height fraction
   double time = 0.0;
@@ -95,9 +122,16 @@ struct PenetrationResult {
 PenetrationResult run_penetration(const World& sample, const PenetrationParams& params);
 
 // The run's time series as a CSV table (header and rows: time, y, vy, depth_weight_fraction,
-// bonds_broken, dt, sweeps) by the project's CSV rule (src/text/csv.h): the series.csv of a study's
-// run and of the long-run tool.
+// bonds_broken, dt, sweeps, and the energy budget so far: energy_drive, energy_grain_gravity,
+// energy_kinetic, energy_bond_breaking, energy_cohesion_other, energy_rolling, energy_sliding,
+// energy_impact, energy_drag) by the project's CSV rule (src/text/csv.h): the series.csv of every
+// penetration run.
 std::string series_csv(const PenetrationResult& result);
+
+// The run's summary (docs/experiments.md section 2.5) as the JSON object of its summary.json:
+// the force, the depth, the plateau with its window, bonds, the sample's volume fraction, the
+// energy budget with its shares of the input and its closure, and the cost.
+text::Json summary_json(const PenetrationResult& result);
 
 // Pull-out with restored cohesion (docs/experiments.md section 3): release the push, bond every
 // closed contact (World::bond_closed_contacts), relax, then pull upwards with a force that
