@@ -31,6 +31,7 @@ void read_preparation_tables(TableReader& top, qs::prep::PrepareParams& p) {
   TableReader mat = top.table("material");
   p.friction = mat.number("friction", p.friction, Range::non_negative());
   p.rolling_friction = mat.number("rolling_friction", p.rolling_friction, Range::non_negative());
+  p.rolling_length = mat.number("rolling_length", p.rolling_length, Range::non_negative());
   p.cohesion_range = mat.number("cohesion_range", p.cohesion_range, Range::positive());
   mat.finish();
 

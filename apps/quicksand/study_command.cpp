@@ -44,6 +44,7 @@ qs::text::Json parameters_json(const qs::study::StudySpec& spec, int jobs, int r
           {"radius_max", p.deposition.radius_max},
           {"friction", p.friction},
           {"rolling_friction", p.rolling_friction},
+          {"rolling_length", p.rolling_length},
           {"cohesion_range", p.cohesion_range},
           {"settle_bond_number", p.settle_bond_number},
           {"dt", p.dt},

@@ -48,9 +48,12 @@ struct WallDef {
 // Contact law parameters (docs/theory.md section 3). One material for all pairs.
 struct Material {
   double friction = 0.3;          // Coulomb coefficient mu, >= 0
-  double rolling_friction = 0.0;  // mu_r, >= 0; threshold |M| <= mu_r r_red (R_n + b F_c)
+  double rolling_friction = 0.0;  // mu_r, >= 0; threshold |M| <= mu_r l_r (R_n + b F_c)
   double cohesion_force = 0.0;    // F_c, force, >= 0
   double cohesion_range = 0.0;    // d_c, length, >= 0
+  // l_r of the rolling threshold (length), >= 0: 0 is the pair's reduced radius
+  // r_red = r_a r_b / (r_a + r_b) (r_a on a wall); a positive value is one length for every pair.
+  double rolling_length = 0.0;
 };
 
 // Which contacts are cohesive (docs/theory.md section 3.2).

@@ -84,7 +84,8 @@ void build_contact_rows(const Model& model, const State& state, StepScratch& scr
     row.shift = cohesive ? material.cohesion_force : 0.0;
     row.lower = -row.shift;
     const double r_red = wall ? row.ra : row.ra * row.rb / (row.ra + row.rb);
-    row.rolling_arm = material.rolling_friction * r_red;
+    const double arm = material.rolling_length > 0.0 ? material.rolling_length : r_red;
+    row.rolling_arm = material.rolling_friction * arm;
     row.rn = mem.normal_force;
     row.rt = mem.tangential_force;
     row.m = mem.rolling_torque;

@@ -50,6 +50,7 @@ void for_each_setting(D& d, std::uint32_t version, F&& f) {
   field("rolling friction", d.material.rolling_friction, 1);
   field("cohesion force", d.material.cohesion_force, 1);
   field("cohesion range", d.material.cohesion_range, 1);
+  field("rolling length", d.material.rolling_length, 3);
   field("cohesion mode", d.cohesion, 1);
   field("bond time", d.bond_time, 1);
   field("dt", d.solver.dt, 1);

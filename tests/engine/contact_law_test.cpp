@@ -29,10 +29,12 @@ struct InclineResult {
 
 // A disc of radius 0.5 resting on a half plane inclined at angle theta, gravity 1 downwards,
 // released from rest; returns its motion after time T.
-InclineResult roll_down_incline(double theta, double mu, double mu_r, double T = 2.0) {
+InclineResult roll_down_incline(double theta, double mu, double mu_r, double T = 2.0,
+                                double rolling_length = 0.0) {
   WorldDef def = exact_solver(1e-3);
   def.material.friction = mu;
   def.material.rolling_friction = mu_r;
+  def.material.rolling_length = rolling_length;
   World world(def);
   const Vec2 normal{-std::sin(theta), std::cos(theta)};
   world.add_wall({WallShape::half_plane, {0.0, 0.0}, normal, {}});
@@ -90,6 +92,21 @@ TEST(Incline, RollingFrictionRollsJustAbove) {
   EXPECT_GT(r.speed, 0.0);
   EXPECT_NEAR(r.acceleration / expected, 1.0, 1e-5);
   EXPECT_NEAR(r.slip, 0.0, 1e-9);
+}
+
+// A rolling length l_r in place of r_red (= r on a wall) scales the threshold to
+// tan(theta) <= mu_r l_r / r: here l_r = r / 2 halves it.
+TEST(Incline, RollingLengthSetsTheThreshold) {
+  const double mu = 0.5, mu_r = 0.2, r = 0.5, length = 0.25;
+  const double tan_limit = mu_r * length / r;
+  const InclineResult held = roll_down_incline(std::atan(0.98 * tan_limit), mu, mu_r, 2.0, length);
+  EXPECT_LT(std::abs(held.speed), 1e-9);
+  const double theta = std::atan(1.02 * tan_limit);
+  const InclineResult rolls = roll_down_incline(theta, mu, mu_r, 2.0, length);
+  EXPECT_NEAR(rolls.acceleration / (2.0 / 3.0 * (std::sin(theta) - tan_limit * std::cos(theta))),
+              1.0, 1e-5);
+  // With the default (r_red = r) the same slope holds.
+  EXPECT_LT(std::abs(roll_down_incline(theta, mu, mu_r).speed), 1e-9);
 }
 
 // A vertical chain of n bonded discs hanging from a ceiling: the top contact carries n m g.

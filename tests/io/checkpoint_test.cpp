@@ -46,6 +46,7 @@ TEST(Checkpoint, StoresEverySolverSetting) {
   s.anderson = 4;
   s.anderson_every = 2;
   s.domains = 5;
+  world.mutable_def().material.rolling_length = 0.3;
   const Checkpoint back = decode_checkpoint(encode_checkpoint(sample_checkpoint(world)), "t");
   const SolverSettings& b = back.model.def.solver;
   EXPECT_EQ(b.kernel, SolverKernel::colored);
@@ -54,6 +55,7 @@ TEST(Checkpoint, StoresEverySolverSetting) {
   EXPECT_EQ(b.anderson, 4);
   EXPECT_EQ(b.anderson_every, 2);
   EXPECT_EQ(b.domains, 5);
+  EXPECT_EQ(back.model.def.material.rolling_length, 0.3);
   EXPECT_TRUE(same_settings(world.model().def, back));
   WorldDef other = world.model().def;
   other.solver.domains = 6;
@@ -113,7 +115,7 @@ TEST(Checkpoint, ReadsFormatVersion1) {
   for (int s = 0; s < 40; ++s)
     restored.step();
   EXPECT_EQ(hash_state(restored.state()), hash_state(test::make_world(scene, 100).state()));
-  // Written again, it is a version 2 checkpoint of the same contents.
+  // Written again, it is a checkpoint of the current version with the same contents.
   const Checkpoint again = decode_checkpoint(encode_checkpoint(c), "again");
   EXPECT_EQ(again.version, checkpoint_version);
   EXPECT_TRUE(again.state == c.state);
@@ -145,7 +147,7 @@ TEST(Checkpoint, DamagedFilesAreRejected) {
   future[8] = 9;
   EXPECT_EQ(
       decode_error(future),
-      "run/checkpoint.qsc: checkpoint format version 9, this quicksand reads versions 1 to 2");
+      "run/checkpoint.qsc: checkpoint format version 9, this quicksand reads versions 1 to 3");
 }
 
 // The format writes these types field by field; when one grows, add the field to its list
@@ -155,10 +157,10 @@ TEST(Checkpoint, EngineTypesHaveTheFieldsTheFormatKnows) {
   EXPECT_EQ(sizeof(ContactMemory), 48u) << "ContactMemory changed: update qs/fields.h";
   EXPECT_EQ(sizeof(State), 200u) << "State changed: update qs/fields.h";
   EXPECT_EQ(sizeof(WallDef), 56u) << "WallDef changed: update src/io/checkpoint.cpp";
-  EXPECT_EQ(sizeof(Material), 32u) << "Material changed: update src/io/checkpoint.cpp";
+  EXPECT_EQ(sizeof(Material), 40u) << "Material changed: update src/io/checkpoint.cpp";
   EXPECT_EQ(sizeof(SolverSettings), 80u) << "SolverSettings changed: update src/io/checkpoint.cpp";
-  EXPECT_EQ(sizeof(WorldDef), 184u) << "WorldDef changed: update src/io/checkpoint.cpp";
-  EXPECT_EQ(sizeof(ModelInputs), 304u) << "ModelInputs changed: update src/io/checkpoint.cpp";
+  EXPECT_EQ(sizeof(WorldDef), 192u) << "WorldDef changed: update src/io/checkpoint.cpp";
+  EXPECT_EQ(sizeof(ModelInputs), 312u) << "ModelInputs changed: update src/io/checkpoint.cpp";
 }
 
 }  // namespace

@@ -166,6 +166,11 @@ TEST(SceneErrors, OutOfRangeValues) {
   EXPECT_EQ(error_of(minimal, {"particles.0.radius=-0.5"}),
             "--set particles.0.radius=-0.5: particles[0].radius: expected a finite number > 0, "
             "got -0.5");
+  EXPECT_EQ(error_of(minimal, {"material.rolling_length=-0.25"}),
+            "--set material.rolling_length=-0.25: material.rolling_length: expected a finite "
+            "number >= 0, got -0.25");
+  const std::vector<Override> length = {{"material.rolling_length=0.25"}};
+  EXPECT_EQ(parse_scene(minimal, "s.toml", length).world.material.rolling_length, 0.25);
   EXPECT_NE(error_of(minimal, {"solver.dt=nan"}).find("got nan"), std::string::npos);
   EXPECT_NE(error_of(minimal, {"solver.max_sweeps=5"}).find("max_sweeps >= min_sweeps"),
             std::string::npos);

@@ -24,7 +24,8 @@ struct PrepareParams {
   double gravity = 1.0;                // |g| (length / time^2)
   double fluid_density = 0.0;          // buoyancy: g_eff = g (1 - rho_f / rho)
   double friction = 0.3;               // mu
-  double rolling_friction = 0.1;       // mu_r (times r_red)
+  double rolling_friction = 0.1;       // mu_r
+  double rolling_length = 0.0;         // l_r (length); 0: the reduced radius (Material)
   double cohesion_range = 0.005;       // d_c (length): 0.01 <r>
   double settle_bond_number = 2500.0;  // F_c / (m g_eff) while settling: sets the density
   double dt = 0.002;                   // time step (time)
