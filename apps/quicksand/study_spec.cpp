@@ -103,6 +103,7 @@ qs::study::StudySpec parse_study_spec(const std::string& text, const std::filesy
   p.time_step.dt_max = pen.number("dt_max", p.time_step.dt_max, Range::positive());
   p.time_step.step_fraction =
       pen.number("step_fraction", p.time_step.step_fraction, Range::positive());
+  p.tolerance = pen.number("tolerance", p.tolerance, Range::non_negative());
   pen.finish();
   top.finish();
   return spec;

@@ -171,6 +171,7 @@ PenetrationResult run_penetration(const World& sample, const PenetrationParams& 
   if (p.fluid_viscosity != sample.model().def.fluid_viscosity) {
     world.set_fluid_viscosity(p.fluid_viscosity);
   }
+  if (p.tolerance > 0.0) world.mutable_def().solver.tolerance = p.tolerance;
   const std::vector<BondSite> initial = bond_sites(world);
   r.bonds_initial = static_cast<int>(initial.size());
   const int intruder = add_intruder(world, p.intruder);

@@ -42,6 +42,8 @@ struct PenetrationParams {
   double max_time = 500.0;        // time cap
   double record_interval = 0.01;  // time between samples of y(t), v(t)
   double fluid_viscosity = 0.0;   // Stokes drag eta on every disc (section 5); 0 = off
+  // The solver's global criterion eq. (14) during the run; 0 keeps the sample's.
+  double tolerance = 0.0;
   PlateauParams plateau;
 };
 
