@@ -45,12 +45,15 @@ PAPER_NU_MAX = (0.428, 0.451)
 PAPER_NU_MIN = (0.327, 0.35)
 PAPER_THRESHOLD = 0.42  # F_thr / F_c at nu = 0.432
 PAPER_EXPONENTS = [(0.43, 0.50, 0.02), (0.40, 0.49, 0.02), (0.35, 0.50, 0.02)]
+PAPER_PULLOUT = 3.0  # "up to three times one's weight" with cohesion completely restored
 # A density of ours stands for a paper density when their nu differ by at most this.
 DENSITY_MATCH = 0.015
 # summary.json writes a number it does not have (an error of one run, a non-finite result) as null
 # (docs/analysis.md section 5.3). Here such a number becomes NaN, which fmt() prints as "—" and
 # every comparison leaves false; a fit or a range that could not be made stays None.
-OPTIONAL_OBJECTS = {"power_law", "parabola_free", "parabola_fixed", "samples", "samples_csv"}
+OPTIONAL_OBJECTS = {"power_law", "parabola_free", "parabola_fixed", "samples", "samples_csv", "extras", "intact",
+                    "collapsed", "average_velocity_without", "average_velocity_with", "pull_force_over_drive",
+                    "pull_force_over_weight", "pull_force_over_cohesion"}
 
 
 def numbers_from_null(value, key=None):
@@ -84,6 +87,30 @@ class Report:
         self.color = dict(zip((d["density_label"] for d in self.densities), colors(len(self.densities))))
         self.figures = []  # (title, png path, svg path, caption)
         self.notes = []
+        # The study folder around the report: runs.csv and each run's series and summary, and the
+        # other experiments' tables, when the report sits in a study's folder.
+        self.study = os.path.dirname(os.path.abspath(folder))
+        self.runs = self.study_table("runs.csv")
+        self.shear = self.study_table("shear.csv")
+
+    def study_table(self, name):
+        path = os.path.join(self.study, name)
+        if not os.path.exists(path):
+            return []
+        with open(path, newline="") as f:
+            return list(csv.DictReader(f))
+
+    def run(self, row):
+        """(series rows, summary) of one run of runs.csv, or None when its files are missing."""
+        folder = os.path.join(self.study, row["run_dir"])
+        try:
+            with open(os.path.join(folder, "series.csv"), newline="") as f:
+                series = list(csv.DictReader(f))
+            with open(os.path.join(folder, "summary.json")) as f:
+                summary = numbers_from_null(json.load(f))
+        except OSError:
+            return None
+        return series, summary
 
     def table(self, name):
         path = os.path.join(self.folder, name)
@@ -298,6 +325,158 @@ def figure4(rep):
     )
 
 
+def runs_by_density_and_force(rep):
+    """{density label: {force: [runs.csv rows]}} over the densities of the report."""
+    out = {}
+    for r in rep.runs:
+        out.setdefault(r["density_label"], {}).setdefault(number(r, "force_over_cohesion"), []).append(r)
+    return out
+
+
+def figure_traces(rep):
+    """v(t) of every run, one panel per density and force, with each run's plateau window."""
+    grid = runs_by_density_and_force(rep)
+    labels = [d["density_label"] for d in rep.densities if d["density_label"] in grid]
+    if not labels:
+        rep.notes.append("Velocity traces skipped: no runs.csv with run folders beside the report.")
+        return
+    forces = sorted({f for lab in labels for f in grid[lab]})
+    per_row = min(len(forces), 6)
+    lines = (len(forces) + per_row - 1) // per_row  # rows of panels per density
+    fig, axes = plt.subplots(len(labels) * lines, per_row, figsize=(2.1 * per_row + 0.6, 1.7 * len(labels) * lines + 0.6),
+                             squeeze=False, sharex=False, sharey=False)
+    for ax in axes.flat:
+        ax.set_axis_off()
+    for i, lab in enumerate(labels):
+        d = rep.density(lab)
+        for j, f in enumerate(forces):
+            ax = axes[i * lines + j // per_row][j % per_row]
+            ax.set_axis_on()
+            ax.tick_params(labelsize=5)
+            rows = grid[lab].get(f, [])
+            if not rows:
+                ax.set_axis_off()
+                continue
+            top = 0.0
+            for k, row in enumerate(rows):
+                run = rep.run(row)
+                if run is None:
+                    continue
+                series, summary = run
+                t0 = number(series[0], "time")
+                t = [number(s, "time") - t0 for s in series]
+                v = [-number(s, "vy") for s in series]
+                top = max(top, max(v))
+                line, = ax.plot(t, v, lw=0.5, alpha=0.8)
+                p = summary.get("plateau") or {}
+                if summary.get("has_plateau") and "t_begin" in p:
+                    ax.axvspan(p["t_begin"] - t0, p["t_end"] - t0, color=line.get_color(), alpha=0.15, lw=0)
+                    ax.hlines(summary["average_velocity"], p["t_begin"] - t0, p["t_end"] - t0, color=line.get_color(), lw=1.2)
+            ax.set_ylim(bottom=min(0.0, ax.get_ylim()[0]), top=max(1e-9, 1.1 * top))
+            ax.set_title("%s, $F_d/F_c$ = %g" % (nu_label(d), f), fontsize=6)
+            if j % per_row == 0:
+                ax.set_ylabel("$-v_y$", fontsize=6)
+            ax.set_xlabel("t", fontsize=6)
+    fig.tight_layout(pad=0.3, h_pad=0.3, w_pad=0.2)
+    rep.save(
+        fig,
+        "fig_traces",
+        "Velocity traces of every run",
+        "The intruder's sinking speed −v_y(t) of every run (one line per sample), per density (rows) and "
+        "force (columns). The shaded band and the thick line are the run's plateau window and v_avg "
+        "(docs/experiments.md eqs. E2-E4); a run without a plateau has neither. Judge from these whether "
+        "each v_avg is a real plateau.",
+    )
+
+
+ENERGY_TERMS = (("kinetic", "kinetic"), ("bond_breaking", "bonds broken (F_c d_c)"), ("cohesion_other", "other cohesive work"),
+                ("rolling", "rolling friction"), ("sliding", "sliding friction"), ("impact", "impacts and contacts"),
+                ("drag", "drag"))
+
+
+def figure_energy(rep):
+    """Where the work of the drive and of gravity went, per density, against force."""
+    grid = runs_by_density_and_force(rep)
+    labels = [d["density_label"] for d in rep.densities if d["density_label"] in grid]
+    rows_out = []
+    panels = []
+    for lab in labels:
+        forces, shares = [], {k: [] for k, _ in ENERGY_TERMS}
+        for f in sorted(grid[lab]):
+            values = {k: [] for k, _ in ENERGY_TERMS}
+            for row in grid[lab][f]:
+                run = rep.run(row)
+                if run is None or "energy" not in run[1]:
+                    continue
+                for k, _ in ENERGY_TERMS:
+                    values[k].append(run[1]["energy"]["shares"][k])
+            if not values["rolling"]:
+                continue
+            forces.append(f)
+            for k, _ in ENERGY_TERMS:
+                shares[k].append(sum(values[k]) / len(values[k]))
+        if forces:
+            panels.append((lab, forces, shares))
+    if not panels:
+        rep.notes.append("Energy budget skipped: the runs have no energy budget in their summaries.")
+        return
+    fig, axes = plt.subplots(1, len(panels), figsize=(3.6 * len(panels) + 1.2, 3.4), squeeze=False, sharey=True)
+    for ax, (lab, forces, shares) in zip(axes[0], panels):
+        x = np.arange(len(forces))
+        bottom = np.zeros(len(forces))
+        for k, name in ENERGY_TERMS:
+            h = np.array(shares[k])
+            ax.bar(x, h, bottom=bottom, label=name, width=0.8)
+            bottom += h
+        ax.set_xticks(x)
+        ax.set_xticklabels(["%g" % f for f in forces], fontsize=6, rotation=90)
+        ax.set_xlabel("$F_d / F_c$")
+        ax.set_title(nu_label(rep.density(lab)), fontsize=8)
+    axes[0][0].set_ylabel("share of the work done")
+    axes[0][-1].legend(fontsize=6, loc="center left", bbox_to_anchor=(1.0, 0.5))
+    fig.tight_layout()
+    rep.save(
+        fig,
+        "fig_energy",
+        "Energy budget: what resists the intruder",
+        "Mean share over samples of the work done by the drive and by gravity on the grains that went into "
+        "each sink (docs/experiments.md eq. E11): kinetic energy left, the bonds broken (F_c d_c each), the "
+        "other cohesive work, rolling and sliding friction, impacts, drag. Each run's budget closes to "
+        "round-off (its closure is in its summary.json).",
+    )
+
+
+def figure_shear(rep):
+    if not rep.shear:
+        return
+    fig, ax = plt.subplots(figsize=(5.6, 4.2))
+    for state, color in (("intact", "C0"), ("collapsed", "C3")):
+        rows = [r for r in rep.shear if r["state"] == state and r["failed"] in ("1", "true")]
+        if not rows:
+            continue
+        s = [number(r, "normal_stress") for r in rows]
+        t = [number(r, "shear_strength") for r in rows]
+        ax.plot(s, t, "o", color=color, ms=4, label=state)
+        line = ((rep.summary.get("extras") or {}).get("shear") or {}).get(state)
+        if line:
+            xs = np.linspace(0.0, max(s) * 1.05, 20)
+            ax.plot(xs, line["intercept"] + line["slope"] * xs, color=color, lw=1,
+                    label="τ = %.3g + %.3g σ_v" % (line["intercept"], line["slope"]))
+    ax.set_xlabel("σ_v (weight above the plane per length)")
+    ax.set_ylabel("τ (shear strength)")
+    ax.set_yscale("symlog", linthresh=1.0)
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    rep.save(
+        fig,
+        "fig_shear",
+        "Shear strength before and after the collapse",
+        "Direct shear at several depths (docs/experiments.md §4): the intact bonded network (blue) and the same "
+        "sample with every bond cleared and relaxed (red), with the least-squares lines τ = a + b σ_v. Field and "
+        "model [QS11]: depth-independent before the collapse, Mohr–Coulomb after.",
+    )
+
+
 # -------------------------------------------------------------------------------- comparisons
 
 
@@ -430,6 +609,80 @@ def comparison_rows(rep):
     deepest = denser_penetrate_less(rep)
     if deepest:
         rows.append(deepest)
+    rows.extend(extras_rows(rep))
+    return rows
+
+
+def relative_change(line):
+    """The change of the fitted τ over the σ_v range, over the mean τ."""
+    return abs(line["slope"]) * (line["normal_stress_max"] - line["normal_stress_min"]) / abs(line["shear_strength"]["mean"])
+
+
+def within(a, b, ea, eb, k=2.0):
+    """|a - b| <= k sigma combined; None when an error is missing."""
+    if missing(ea) or missing(eb):
+        return None
+    return abs(a - b) <= k * math.hypot(ea, eb)
+
+
+def extras_rows(rep):
+    """Rows for the pull-out, the shear profiles and the drag check (docs/analysis.md section 4b)."""
+    x = rep.summary.get("extras")
+    if not x:
+        return [("pull-out, shear, drag", "see docs/analysis.md", "not run by this study", "n/a")]
+    rows = []
+    p = x["pullout"]
+    m = p.get("pull_force_over_drive")
+    if m:
+        ok = m["mean"] - 2 * (0 if missing(m["error"]) else m["error"]) <= PAPER_PULLOUT and \
+            m["mean"] + 2 * (0 if missing(m["error"]) else m["error"]) >= 1.0
+        w = p["pull_force_over_weight"]
+        rows.append((
+            "pull-out with restored cohesion, F_pull / F_d (F_d: the trapped weight)", "up to ≈ 3",
+            "%s (F_pull/W_I = %s; %d of %d escaped)" % (fmt(m["mean"], m["error"]), fmt(w["mean"], w["error"], 1), p["escaped"], p["runs"]),
+            verdict(ok) + " (between 1 and 3 within 2σ)",
+        ))
+    else:
+        rows.append(("pull-out with restored cohesion", "up to ≈ 3 × weight", "no escaped pull-out", "n/a"))
+    intact, collapsed = x["shear"].get("intact"), x["shear"].get("collapsed")
+    if intact and collapsed:
+        ri, rc = relative_change(intact), relative_change(collapsed)
+        rows.append((
+            "shear strength before the collapse", "depth-independent",
+            "τ changes by %.0f %% over σ_v = %.3g–%.3g (collapsed: %.0f %%)" % (
+                100 * ri, intact["normal_stress_min"], intact["normal_stress_max"], 100 * rc),
+            verdict(ri < 0.5 * rc) + " (change below half the collapsed one)",
+        ))
+        ok = collapsed["slope"] > 0 and (
+            abs(collapsed["intercept"]) <= 2 * collapsed["intercept_error"] if not missing(collapsed["intercept_error"])
+            else abs(collapsed["intercept"]) <= 0.2 * abs(collapsed["shear_strength"]["mean"]))
+        rows.append((
+            "shear strength after the collapse", "Mohr–Coulomb: τ ∝ σ_v",
+            "τ = %s + %s σ_v (τ/σ_v = %s)" % (fmt(collapsed["intercept"], collapsed["intercept_error"]),
+                                            fmt(collapsed["slope"], collapsed["slope_error"]),
+                                            fmt(collapsed["strength_over_normal_stress"]["mean"], collapsed["strength_over_normal_stress"]["error"])),
+            verdict(ok) + " (slope > 0, intercept 0 within 2σ)",
+        ))
+        rows.append((
+            "shear strength, intact over collapsed", "drastic difference",
+            "%s×" % fmt(intact["shear_strength"]["mean"] / collapsed["shear_strength"]["mean"], digits=1),
+            verdict(intact["shear_strength"]["mean"] > 2 * collapsed["shear_strength"]["mean"]) + " (more than 2×)",
+        ))
+    elif x["shear"].get("intact") is not None or x["shear"].get("collapsed") is not None:
+        rows.append(("shear strength before and after the collapse", "constant, then Mohr–Coulomb", "too few tests", "n/a"))
+    for d in x["drag"]:
+        off, on = d["depth_weight_fraction_without"], d["depth_weight_fraction_with"]
+        so, sn = d.get("average_velocity_without"), d.get("average_velocity_with")
+        text = "w/w_T %s without, %s with" % (fmt(off["mean"], off["error"]), fmt(on["mean"], on["error"]))
+        same = within(off["mean"], on["mean"], off["error"], on["error"])
+        if so and sn:
+            text += "; v_avg %s without, %s with" % (fmt(so["mean"], so["error"]), fmt(sn["mean"], sn["error"]))
+            v_same = within(so["mean"], sn["mean"], so["error"], sn["error"])
+            same = None if same is None or v_same is None else same and v_same
+        rows.append((
+            "Stokes drag on the grains at F_d/F_c = %g" % d["force_over_cohesion"], "no significant difference", text,
+            verdict(same) + " (within 2σ combined; n/a for one sample)",
+        ))
     return rows
 
 
@@ -592,6 +845,9 @@ def main(argv):
     figure2(rep)
     figure3(rep)
     figure4(rep)
+    figure_traces(rep)
+    figure_energy(rep)
+    figure_shear(rep)
     path = write_index(rep)
     print("plot_study.py: %d figures, %s" % (len(rep.figures), path))
     for note in rep.notes:

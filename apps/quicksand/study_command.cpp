@@ -72,8 +72,17 @@ int write_study_report(const fs::path& out, const qs::study::StudySpec& spec, in
   const std::vector<qs::analysis::SampleRecord> samples =
       qs::analysis::read_samples_csv(out / "samples.csv");
   qs::analysis::ReportOptions options;
-  const qs::analysis::StudyReport r = qs::analysis::analyze_study(
+  qs::analysis::StudyReport r = qs::analysis::analyze_study(
       runs, std::span<const qs::analysis::SampleRecord>(samples), options);
+  if (spec.extras.any()) {
+    const auto table = [&](const char* name, auto read) {
+      return fs::exists(out / name) ? read(out / name) : decltype(read(out / name)){};
+    };
+    const auto pullouts = table("pullout.csv", qs::analysis::read_pullout_csv);
+    const auto shears = table("shear.csv", qs::analysis::read_shear_csv);
+    const auto drags = table("drag.csv", qs::analysis::read_drag_csv);
+    r.extras = qs::analysis::analyze_extras(pullouts, shears, drags);
+  }
   qs::analysis::write_report(r, report);
   // Fig. 1: the first seed's maximal structure and the same with every loose end removed.
   const fs::path first = qs::study::sample_folder(out, spec.prepare.deposition.seed);

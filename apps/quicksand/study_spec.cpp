@@ -105,6 +105,25 @@ qs::study::StudySpec parse_study_spec(const std::string& text, const std::filesy
       pen.number("step_fraction", p.time_step.step_fraction, Range::positive());
   p.tolerance = pen.number("tolerance", p.tolerance, Range::non_negative());
   pen.finish();
+
+  qs::study::ExtrasSpec& x = spec.extras;
+  TableReader extras = top.table("extras");
+  x.seeds = static_cast<int>(extras.integer("seeds", x.seeds, 1, 100000));
+  extras.finish();
+  TableReader pull = top.table("pullout");
+  x.pullout = pull.boolean("enabled", x.pullout);
+  x.pullout_force = pull.number("force", x.pullout_force, Range::positive());
+  pull.finish();
+  TableReader shear = top.table("shear");
+  x.shear = shear.boolean("enabled", x.shear);
+  x.shear_params.depth_fractions =
+      read_number_list(shear, "depths", {0.0, 1.0, false, false}, x.shear_params.depth_fractions);
+  shear.finish();
+  TableReader drag = top.table("drag");
+  x.drag = drag.boolean("enabled", x.drag);
+  x.drag_forces = read_number_list(drag, "forces", Range::positive(), x.drag_forces);
+  x.drag_grain_radius = drag.number("grain_radius", x.drag_grain_radius, Range::positive());
+  drag.finish();
   top.finish();
   return spec;
 }

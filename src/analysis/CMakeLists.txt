@@ -3,6 +3,7 @@
 # helpers (qs_text) and nothing else of the project.
 add_library(qs_analysis
   analysis.cpp
+  extras.cpp
   fits.cpp
   report.cpp
   runs_table.cpp

@@ -396,6 +396,7 @@ std::string summary_json(const StudyReport& r) {
       {"samples", ranges_json(r.samples)},
       {"collapse", {{"nu", collapse_json(r.collapse_nu)}, {"nu2", collapse_json(r.collapse_nu2)}}},
       {"densities", densities},
+      {"extras", r.extras ? extras_json(*r.extras) : Json()},
       {"notes", r.notes}};
   return text::json_text(summary);
 }

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "analysis/analysis.h"
+#include "analysis/extras.h"
 #include "analysis/runs_table.h"
 
 namespace qs::analysis {
@@ -75,6 +76,7 @@ struct StudyReport {
   std::vector<DensityReport> densities;
   std::string reference_label;          // the density of Fig. 3
   std::optional<SampleRanges> samples;  // over every row of samples.csv
+  std::optional<ExtrasReport> extras;   // pull-out, shear, drag (when the study ran them)
   std::vector<std::string> notes;
 };
 

@@ -60,7 +60,6 @@ class Field {
     fail("'" + text_ + "' is not true/false/1/0");
   }
 
- private:
   [[noreturn]] void fail(const std::string& why) const {
     throw TableError(place(source_, line_, column_) + ": " + why);
   }
@@ -127,6 +126,79 @@ const SampleColumn sample_table[] = {
      [](const Field& f, SampleRecord& s) { s.volume_fraction_min = f.number(); }},
     {"bond_number", [](Row& w, const SampleRecord& s) { w.number(s.bond_number); },
      [](const Field& f, SampleRecord& s) { s.bond_number = f.number(); }},
+};
+
+using PulloutColumn = Column<PulloutRecord>;
+
+// pullout.csv (docs/analysis.md section 5.4).
+const PulloutColumn pullout_table[] = {
+    {"sample_seed", [](Row& w, const PulloutRecord& r) { w.number(r.sample_seed); },
+     [](const Field& f, PulloutRecord& r) { r.sample_seed = f.integer<std::uint64_t>(); }},
+    {"density_label", [](Row& w, const PulloutRecord& r) { w.text(r.density_label); },
+     [](const Field& f, PulloutRecord& r) { r.density_label = f.non_empty_text(); }},
+    {"force_over_cohesion", [](Row& w, const PulloutRecord& r) { w.number(r.force_over_cohesion); },
+     [](const Field& f, PulloutRecord& r) { r.force_over_cohesion = f.number(); }},
+    {"escaped", [](Row& w, const PulloutRecord& r) { w.number(as_digit(r.escaped)); },
+     [](const Field& f, PulloutRecord& r) { r.escaped = f.boolean(); }},
+    {"pull_force_over_drive",
+     [](Row& w, const PulloutRecord& r) { w.number(r.pull_force_over_drive); },
+     [](const Field& f, PulloutRecord& r) { r.pull_force_over_drive = f.number(); }},
+    {"pull_force_over_weight",
+     [](Row& w, const PulloutRecord& r) { w.number(r.pull_force_over_weight); },
+     [](const Field& f, PulloutRecord& r) { r.pull_force_over_weight = f.number(); }},
+    {"pull_force_over_cohesion",
+     [](Row& w, const PulloutRecord& r) { w.number(r.pull_force_over_cohesion); },
+     [](const Field& f, PulloutRecord& r) { r.pull_force_over_cohesion = f.number(); }},
+    {"bonds_restored", [](Row& w, const PulloutRecord& r) { w.number(r.bonds_restored); },
+     [](const Field& f, PulloutRecord& r) { r.bonds_restored = f.integer<std::int64_t>(); }},
+};
+
+using ShearColumn = Column<ShearRecord>;
+
+// shear.csv (docs/analysis.md section 5.4).
+const ShearColumn shear_table[] = {
+    {"sample_seed", [](Row& w, const ShearRecord& r) { w.number(r.sample_seed); },
+     [](const Field& f, ShearRecord& r) { r.sample_seed = f.integer<std::uint64_t>(); }},
+    {"state", [](Row& w, const ShearRecord& r) { w.text(r.state); },
+     [](const Field& f, ShearRecord& r) {
+       r.state = f.non_empty_text();
+       if (r.state != "intact" && r.state != "collapsed") f.fail("expected intact or collapsed");
+     }},
+    {"depth_fraction", [](Row& w, const ShearRecord& r) { w.number(r.depth_fraction); },
+     [](const Field& f, ShearRecord& r) { r.depth_fraction = f.number(); }},
+    {"depth", [](Row& w, const ShearRecord& r) { w.number(r.depth); },
+     [](const Field& f, ShearRecord& r) { r.depth = f.number(); }},
+    {"normal_stress", [](Row& w, const ShearRecord& r) { w.number(r.normal_stress); },
+     [](const Field& f, ShearRecord& r) { r.normal_stress = f.number(); }},
+    {"shear_strength", [](Row& w, const ShearRecord& r) { w.number(r.shear_strength); },
+     [](const Field& f, ShearRecord& r) { r.shear_strength = f.number(); }},
+    {"failed", [](Row& w, const ShearRecord& r) { w.number(as_digit(r.failed)); },
+     [](const Field& f, ShearRecord& r) { r.failed = f.boolean(); }},
+    {"bonds_across", [](Row& w, const ShearRecord& r) { w.number(r.bonds_across); },
+     [](const Field& f, ShearRecord& r) { r.bonds_across = f.integer<std::int64_t>(); }},
+};
+
+using DragColumn = Column<DragRecord>;
+
+// drag.csv (docs/analysis.md section 5.4).
+const DragColumn drag_table[] = {
+    {"sample_seed", [](Row& w, const DragRecord& r) { w.number(r.sample_seed); },
+     [](const Field& f, DragRecord& r) { r.sample_seed = f.integer<std::uint64_t>(); }},
+    {"density_label", [](Row& w, const DragRecord& r) { w.text(r.density_label); },
+     [](const Field& f, DragRecord& r) { r.density_label = f.non_empty_text(); }},
+    {"force_over_cohesion", [](Row& w, const DragRecord& r) { w.number(r.force_over_cohesion); },
+     [](const Field& f, DragRecord& r) { r.force_over_cohesion = f.number(); }},
+    {"drag", [](Row& w, const DragRecord& r) { w.number(as_digit(r.drag)); },
+     [](const Field& f, DragRecord& r) { r.drag = f.boolean(); }},
+    {"viscosity", [](Row& w, const DragRecord& r) { w.number(r.viscosity); },
+     [](const Field& f, DragRecord& r) { r.viscosity = f.number(); }},
+    {"depth_weight_fraction",
+     [](Row& w, const DragRecord& r) { w.number(r.depth_weight_fraction); },
+     [](const Field& f, DragRecord& r) { r.depth_weight_fraction = f.number(); }},
+    {"average_velocity", [](Row& w, const DragRecord& r) { w.number(r.average_velocity); },
+     [](const Field& f, DragRecord& r) { r.average_velocity = f.optional_number(); }},
+    {"bonds_broken", [](Row& w, const DragRecord& r) { w.number(r.bonds_broken); },
+     [](const Field& f, DragRecord& r) { r.bonds_broken = f.integer<std::int64_t>(); }},
 };
 
 template <class Record, std::size_t N>
@@ -224,6 +296,67 @@ std::string samples_csv_header() {
 
 std::string format_sample_row(const SampleRecord& record) {
   return format_record(record, sample_table);
+}
+
+std::string pullout_csv_header() {
+  return text::csv_header(names_of(pullout_table));
+}
+
+std::string format_pullout_row(const PulloutRecord& record) {
+  return format_record(record, pullout_table);
+}
+
+std::string shear_csv_header() {
+  return text::csv_header(names_of(shear_table));
+}
+
+std::string format_shear_row(const ShearRecord& record) {
+  return format_record(record, shear_table);
+}
+
+std::string drag_csv_header() {
+  return text::csv_header(names_of(drag_table));
+}
+
+std::string format_drag_row(const DragRecord& record) {
+  return format_record(record, drag_table);
+}
+
+namespace {
+
+template <class Record, std::size_t N>
+std::vector<Record> plain_records(std::string_view text, const std::string& source,
+                                  const Column<Record> (&columns)[N]) {
+  std::vector<Record> out;
+  for (auto& [record, line] : read_records(text, source, columns))
+    out.push_back(std::move(record));
+  return out;
+}
+
+}  // namespace
+
+std::vector<PulloutRecord> parse_pullout_csv(std::string_view text, const std::string& source) {
+  return plain_records(text, source, pullout_table);
+}
+
+std::vector<ShearRecord> parse_shear_csv(std::string_view text, const std::string& source) {
+  return plain_records(text, source, shear_table);
+}
+
+std::vector<DragRecord> parse_drag_csv(std::string_view text, const std::string& source) {
+  return plain_records(text, source, drag_table);
+}
+
+std::vector<PulloutRecord> read_pullout_csv(const std::filesystem::path& path) {
+  return parse_pullout_csv(read_table_file(path), path.string());
+}
+
+std::vector<ShearRecord> read_shear_csv(const std::filesystem::path& path) {
+  return parse_shear_csv(read_table_file(path), path.string());
+}
+
+std::vector<DragRecord> read_drag_csv(const std::filesystem::path& path) {
+  return parse_drag_csv(read_table_file(path), path.string());
 }
 
 std::vector<RunRecord> parse_runs_csv(std::string_view text, const std::string& source) {

@@ -79,4 +79,18 @@ PulloutResult run_pullout(const PenetrationResult& pen, const PulloutParams& p) 
   return r;
 }
 
+text::Json summary_json(const PulloutResult& r) {
+  return {{"escaped", r.escaped},
+          {"pull_force", r.pull_force},
+          {"pull_force_over_drive", r.pull_force_over_drive},
+          {"pull_force_over_weight", r.pull_force_over_weight},
+          {"pull_force_over_cohesion", r.pull_force_over_cohesion},
+          {"bonds_restored", r.bonds_restored},
+          {"bonds_broken", r.bonds_broken},
+          {"relax_displacement", r.relax_displacement},
+          {"time", r.time},
+          {"steps", r.steps},
+          {"seconds", r.seconds}};
+}
+
 }  // namespace qs::experiments

@@ -6,6 +6,7 @@
 #include "analysis/runs_table.h"
 #include "io/checkpoint.h"
 #include "io/image.h"
+#include "qs/diagnostics.h"
 #include "text/csv.h"
 #include "text/files.h"
 #include "text/json.h"
@@ -140,7 +141,116 @@ void penetration_task(const StudySpec& spec, const fs::path& out, const DensityS
   text::write_file_atomic(folder / "run.row", analysis::format_run_row(row));
 }
 
+// The sample the extras of a seed use: its first density.
+World extras_sample(const StudySpec& spec, const fs::path& out, std::uint64_t seed,
+                    std::uint64_t purpose, std::uint64_t index) {
+  World sample = read_world(density_folder(out, seed, spec.densities.front()) / "sample.qsc");
+  sample.mutable_state().rng = Rng(derive_seed(derive_seed(seed, purpose, 0), purpose, index));
+  return sample;
+}
+
+experiments::PenetrationResult extras_penetration(const StudySpec& spec, const World& sample,
+                                                  double force, double viscosity) {
+  experiments::PenetrationParams pp = spec.penetration;
+  pp.force_over_cohesion = force;
+  pp.intruder.x_fraction = spec.intruder_x.front();
+  pp.fluid_viscosity = viscosity;
+  return experiments::run_penetration(sample, pp);
+}
+
+// Pull-out with restored cohesion after a penetration at the spec's force.
+void pullout_task(const StudySpec& spec, const fs::path& out, std::uint64_t seed,
+                  const fs::path& folder) {
+  const ExtrasSpec& x = spec.extras;
+  const World sample = extras_sample(spec, out, seed, 0x70756c6cULL, 0);  // "pull"
+  const experiments::PenetrationResult pen =
+      extras_penetration(spec, sample, x.pullout_force, spec.penetration.fluid_viscosity);
+  const experiments::PulloutResult r = experiments::run_pullout(pen, x.pullout_params);
+  text::write_json_file(folder / "penetration.json", experiments::summary_json(pen));
+  text::write_json_file(folder / "summary.json", experiments::summary_json(r));
+  std::string series = text::csv_header({"time", "force", "rise"});
+  for (const experiments::PulloutSample& s : r.series)
+    series += text::CsvRow().number(s.time).number(s.force).number(s.rise).line();
+  text::write_file_atomic(folder / "series.csv", series);
+  text::write_file_atomic(
+      folder / "extras.row",
+      analysis::format_pullout_row({.sample_seed = seed,
+                                    .density_label = spec.densities.front().label,
+                                    .force_over_cohesion = x.pullout_force,
+                                    .escaped = r.escaped,
+                                    .pull_force_over_drive = r.pull_force_over_drive,
+                                    .pull_force_over_weight = r.pull_force_over_weight,
+                                    .pull_force_over_cohesion = r.pull_force_over_cohesion,
+                                    .bonds_restored = r.bonds_restored}));
+}
+
+// The shear profile of the intact sample and of the same sample collapsed.
+void shear_task(const StudySpec& spec, const fs::path& out, std::uint64_t seed,
+                const fs::path& folder) {
+  const ExtrasSpec& x = spec.extras;
+  const World intact = extras_sample(spec, out, seed, 0x73686561ULL, 0);  // "shea"
+  World collapsed = intact;
+  const experiments::CollapseResult c = experiments::collapse_sample(collapsed, x.collapse_time);
+  std::string rows;
+  for (const bool is_intact : {true, false}) {
+    const experiments::ShearProfile profile =
+        experiments::measure_shear_profile(is_intact ? intact : collapsed, x.shear_params);
+    for (const experiments::ShearPoint& p : profile.points) {
+      rows += analysis::format_shear_row({.sample_seed = seed,
+                                          .state = is_intact ? "intact" : "collapsed",
+                                          .depth_fraction = p.depth_fraction,
+                                          .depth = p.depth,
+                                          .normal_stress = p.normal_stress,
+                                          .shear_strength = p.shear_strength,
+                                          .failed = p.failed,
+                                          .bonds_across = p.bonds_across});
+    }
+  }
+  text::write_json_file(folder / "collapse.json", {{"bonds_cleared", c.bonds_cleared},
+                                                   {"surface_before", c.surface_before},
+                                                   {"surface_after", c.surface_after},
+                                                   {"time", c.time},
+                                                   {"settled", c.settled}});
+  text::write_file_atomic(folder / "extras.row", rows);
+}
+
+// The same penetrations with and without Stokes drag on the grains (and the intruder).
+void drag_task(const StudySpec& spec, const fs::path& out, std::uint64_t seed,
+               const fs::path& folder) {
+  const ExtrasSpec& x = spec.extras;
+  std::string rows;
+  for (std::size_t fi = 0; fi < x.drag_forces.size(); ++fi) {
+    // Both runs from the same sweep-order stream, so that only the drag differs.
+    const World sample = extras_sample(spec, out, seed, 0x64726167ULL, fi);  // "drag"
+    const double eta = experiments::scaled_viscosity(
+        sample, experiments::FluidScaling{.grain_radius = x.drag_grain_radius});
+    for (const bool drag : {false, true}) {
+      const experiments::PenetrationResult r =
+          extras_penetration(spec, sample, x.drag_forces[fi], drag ? eta : 0.0);
+      char name[64];
+      std::snprintf(name, sizeof name, "%s_%s", force_label(x.drag_forces[fi]).c_str(),
+                    drag ? "drag" : "no_drag");
+      text::write_json_file(folder / (std::string(name) + ".json"), experiments::summary_json(r));
+      analysis::DragRecord row{.sample_seed = seed,
+                               .density_label = spec.densities.front().label,
+                               .force_over_cohesion = x.drag_forces[fi],
+                               .drag = drag,
+                               .viscosity = drag ? eta : 0.0,
+                               .depth_weight_fraction = r.depth_weight_fraction,
+                               .average_velocity = {},
+                               .bonds_broken = r.bonds_broken};
+      if (r.has_plateau) row.average_velocity = r.average_velocity;
+      rows += analysis::format_drag_row(row);
+    }
+  }
+  text::write_file_atomic(folder / "extras.row", rows);
+}
+
 }  // namespace
+
+fs::path extras_folder(const fs::path& out, std::uint64_t seed, const std::string& experiment) {
+  return out / "extras" / ("seed_" + std::to_string(seed)) / experiment;
+}
 
 fs::path sample_folder(const fs::path& out, std::uint64_t seed) {
   return out / "samples" / ("seed_" + std::to_string(seed));
@@ -209,9 +319,43 @@ StudyOutcome run_study(const StudySpec& spec, const fs::path& out, const StudyOp
     sweep.progress = [&](const SweepProgress& p) { options.progress("runs", p); };
   }
   const SweepOutcome r = run_tasks(runs, sweep);
+  if (sweep.kill_after_tasks >= 0)
+    sweep.kill_after_tasks = std::max(0, sweep.kill_after_tasks - r.ran);
   outcome.runs = static_cast<int>(runs.size());
   outcome.runs_found_complete = r.found_complete;
   outcome.failures.insert(outcome.failures.end(), r.failures.begin(), r.failures.end());
+
+  // The extras: one task per (seed, experiment), after the runs.
+  struct Extra {
+    const char* name;
+    bool enabled;
+    void (*run)(const StudySpec&, const fs::path&, std::uint64_t, const fs::path&);
+  };
+  const Extra kinds[] = {{"pullout", spec.extras.pullout, pullout_task},
+                         {"shear", spec.extras.shear, shear_task},
+                         {"drag", spec.extras.drag, drag_task}};
+  std::vector<Task> extras;
+  std::vector<const char*> extra_kind;
+  const int extra_seeds = std::min(spec.extras.seeds, spec.seeds);
+  for (const Extra& e : kinds) {
+    if (!e.enabled) continue;
+    for (int k = 0; k < extra_seeds; ++k) {
+      const std::uint64_t seed = first + static_cast<std::uint64_t>(k);
+      const fs::path folder = extras_folder(out, seed, e.name);
+      const auto run = e.run;
+      extras.push_back({fs::relative(folder, out).string(), folder,
+                        [&spec, &out, seed, run](const fs::path& f) { run(spec, out, seed, f); }});
+      extra_kind.push_back(e.name);
+    }
+  }
+  if (!extras.empty()) {
+    if (options.progress) {
+      sweep.progress = [&](const SweepProgress& p) { options.progress("extras", p); };
+    }
+    const SweepOutcome e = run_tasks(extras, sweep);
+    outcome.extras = static_cast<int>(extras.size());
+    outcome.failures.insert(outcome.failures.end(), e.failures.begin(), e.failures.end());
+  }
   if (ranks) ranks->barrier();
   if (sweep.rank != 0) return outcome;
 
@@ -227,6 +371,20 @@ StudyOutcome run_study(const StudySpec& spec, const fs::path& out, const StudyOp
     if (!task_complete(t.folder)) continue;
     samples_csv += text::read_file(t.folder / "sample.row");
     densities_csv += text::read_file(t.folder / "densities.row");
+  }
+  if (!extras.empty()) {
+    std::string pullout_csv = analysis::pullout_csv_header();
+    std::string shear_csv = analysis::shear_csv_header();
+    std::string drag_csv = analysis::drag_csv_header();
+    for (std::size_t k = 0; k < extras.size(); ++k) {
+      if (!task_complete(extras[k].folder)) continue;
+      const std::string rows = text::read_file(extras[k].folder / "extras.row");
+      const std::string kind = extra_kind[k];
+      (kind == "pullout" ? pullout_csv : kind == "shear" ? shear_csv : drag_csv) += rows;
+    }
+    if (spec.extras.pullout) text::write_file_atomic(out / "pullout.csv", pullout_csv);
+    if (spec.extras.shear) text::write_file_atomic(out / "shear.csv", shear_csv);
+    if (spec.extras.drag) text::write_file_atomic(out / "drag.csv", drag_csv);
   }
   text::write_file_atomic(out / "runs.csv", runs_csv);
   text::write_file_atomic(out / "samples.csv", samples_csv);

@@ -176,4 +176,7 @@ struct PulloutResult {
 
 PulloutResult run_pullout(const PenetrationResult& penetration, const PulloutParams& params);
 
+// The pull-out's summary (docs/experiments.md section 3) as the JSON object of its summary.json.
+text::Json summary_json(const PulloutResult& result);
+
 }  // namespace qs::experiments

@@ -11,6 +11,7 @@
 
 #include "qs/experiments/penetration.h"
 #include "qs/experiments/prepare.h"
+#include "qs/experiments/shear.h"
 #include "qs/study/ranks.h"
 #include "qs/study/sweep.h"
 
@@ -22,6 +23,24 @@ struct DensitySpec {
   double target = 0.0;  // bulk volume fraction for Removal::to_target
 };
 
+// The other measurements of [QS11] (docs/study.md), each on the first density's sample of the
+// first `seeds` seeds: the pull-out with restored cohesion after a penetration at
+// `pullout_force`, the shear profile of the intact and the collapsed sample, and penetrations at
+// `drag_forces` with and without Stokes drag on the grains.
+struct ExtrasSpec {
+  int seeds = 1;  // how many of the study's seeds (from the first); at most StudySpec::seeds
+  bool pullout = false;
+  double pullout_force = 1.0;  // F_d / F_c
+  experiments::PulloutParams pullout_params;
+  bool shear = false;
+  experiments::ShearParams shear_params;
+  double collapse_time = 100.0;  // relaxation after the bonds are cleared (time)
+  bool drag = false;
+  std::vector<double> drag_forces = {1.0};  // F_d / F_c
+  double drag_grain_radius = 50e-6;         // m: the field grain the drag is scaled to (eq. E9)
+  bool any() const { return pullout || shear || drag; }
+};
+
 struct StudySpec {
   prep::PrepareParams prepare;  // deposition.seed is the first seed
   int seeds = 3;
@@ -29,6 +48,7 @@ struct StudySpec {
   std::vector<double> forces;      // F_d / F_c
   std::vector<double> intruder_x;  // fractions of the width
   experiments::PenetrationParams penetration;
+  ExtrasSpec extras;
   std::string source_name;  // the study file, kept in each sample's checkpoint
   std::string source_text;
   std::vector<std::string> overrides;
@@ -45,12 +65,14 @@ struct StudyOptions {
 struct StudyOutcome {
   int samples = 0;
   int runs = 0;
+  int extras = 0;
   int runs_found_complete = 0;
   std::vector<std::string> failures;
 };
 
-// Runs (or resumes) the study into `out`, then, on rank 0, gathers runs.csv and samples.csv in
-// grid order (identical whatever the jobs, ranks or interruptions).
+// Runs (or resumes) the study into `out`, then, on rank 0, gathers runs.csv and samples.csv (and
+// pullout.csv, shear.csv, drag.csv for the extras) in grid order (identical whatever the jobs,
+// ranks or interruptions).
 StudyOutcome run_study(const StudySpec& spec, const std::filesystem::path& out,
                        const StudyOptions& options);
 
@@ -60,5 +82,7 @@ std::filesystem::path density_folder(const std::filesystem::path& out, std::uint
                                      const DensitySpec& density);
 std::filesystem::path run_folder(const std::filesystem::path& out, const DensitySpec& density,
                                  std::uint64_t seed, std::size_t x_index, double force);
+std::filesystem::path extras_folder(const std::filesystem::path& out, std::uint64_t seed,
+                                    const std::string& experiment);
 
 }  // namespace qs::study
