@@ -2,6 +2,7 @@
 # and the whole report pipeline end to end (qs_analyze, then scripts/plot_study.py).
 add_executable(qs_analysis_tests
   analysis_test.cpp
+  extras_test.cpp
   fits_test.cpp
   runs_table_test.cpp
 )
