@@ -51,7 +51,7 @@ DENSITY_MATCH = 0.015
 # summary.json writes a number it does not have (an error of one run, a non-finite result) as null
 # (docs/analysis.md section 5.3). Here such a number becomes NaN, which fmt() prints as "—" and
 # every comparison leaves false; a fit or a range that could not be made stays None.
-OPTIONAL_OBJECTS = {"power_law", "parabola_free", "parabola_fixed", "samples", "samples_csv", "extras", "intact",
+OPTIONAL_OBJECTS = {"power_law", "power_law_without_threshold", "parabola_free", "parabola_fixed", "samples", "samples_csv", "extras", "intact",
                     "collapsed", "average_velocity_without", "average_velocity_with", "pull_force_over_drive",
                     "pull_force_over_weight", "pull_force_over_cohesion"}
 

@@ -73,6 +73,9 @@ void fit_velocity(DensityReport& d, std::span<const ForceGroup> groups, const Re
   attempt([&] { d.parabola_free = fit_parabola(d.plateau_points, false); }, "parabola_free");
   attempt([&] { d.parabola_fixed = fit_parabola(d.plateau_points, true); }, "parabola_fixed");
   attempt([&] { d.power_law = fit_power_law(d.plateau_points, o.power_law); }, "power_law");
+  attempt(
+      [&] { d.power_law_without_threshold = fit_power_law_at_threshold(d.plateau_points, 0.0); },
+      "power_law_without_threshold");
 }
 
 // ------------------------------------------------------------------------ text output
@@ -176,6 +179,15 @@ Json density_json(const DensityReport& d) {
   j["exponent_error"] = p ? Json(p->exponent_error) : Json();
   j["depth_threshold_force_over_cohesion"] = json_or_null(d.depth_threshold);
   j["power_law"] = power_law_json(d.power_law);
+  const std::optional<PowerLawFit>& z = d.power_law_without_threshold;
+  j["power_law_without_threshold"] =
+      z ? Json{{"equation", "v = C (F_d/F_c)^theta"},
+               {"points", z->points},
+               {"exponent", z->exponent},
+               {"exponent_error", z->exponent_error},
+               {"log_prefactor", z->log_prefactor},
+               {"residual_sum_of_squares", z->residual_sum_of_squares}}
+        : Json();
   j["parabola_free"] = parabola_json(d.parabola_free);
   j["parabola_fixed"] = parabola_json(d.parabola_fixed);
   j["samples"] = ranges_json(d.samples);

@@ -54,6 +54,9 @@ struct DensityReport {
   std::optional<ParabolaFit> parabola_free;
   std::optional<ParabolaFit> parabola_fixed;
   std::optional<PowerLawResult> power_law;
+  // ln v against ln F_d with no threshold (eq. P2 at F_thr = 0): the exponent a reader gets
+  // without the threshold scan.
+  std::optional<PowerLawFit> power_law_without_threshold;
   std::optional<double> depth_threshold;
   std::optional<SampleRanges> samples;  // over the seeds its runs used
   std::vector<std::string> notes;       // why a fit or a range is missing
