@@ -495,8 +495,9 @@ def fmt(x, err=None, digits=3):
 def nearest_density(rep, nu):
     best = None
     for d in rep.densities:
-        distance = abs(d["target_volume_fraction"] - nu)
-        if distance <= DENSITY_MATCH and (best is None or distance < abs(best["target_volume_fraction"] - nu)):
+        # The measured ν: a target below a seed's minimal fraction is not reached.
+        distance = abs(d["volume_fraction"]["mean"] - nu)
+        if distance <= DENSITY_MATCH and (best is None or distance < abs(best["volume_fraction"]["mean"] - nu)):
             best = d
     return best
 

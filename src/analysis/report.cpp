@@ -376,7 +376,8 @@ StudyReport analyze_study(std::span<const RunRecord> runs,
                           std::to_string(missing.front()));
       }
     }
-    const double distance = std::abs(d.target_volume_fraction - options.reference_volume_fraction);
+    // The measured nu, not the target: a target above a seed's minimal fraction is not reached.
+    const double distance = std::abs(d.volume_fraction.mean - options.reference_volume_fraction);
     if (distance < best_distance) {
       best_distance = distance;
       r.reference_label = d.label;
