@@ -21,16 +21,16 @@ enum class Removal : std::uint8_t {
 
 struct PrepareParams {
   DepositionParams deposition;
-  double gravity = 1.0;                // |g| (length / time^2)
-  double fluid_density = 0.0;          // buoyancy: g_eff = g (1 - rho_f / rho)
-  double friction = 0.3;               // mu
-  double rolling_friction = 0.1;       // mu_r
-  double rolling_length = 0.0;         // l_r (length); 0: the reduced radius (Material)
-  double cohesion_range = 0.005;       // d_c (length): 0.01 <r>
-  double settle_bond_number = 2500.0;  // F_c / (m g_eff) while settling: sets the density
-  double dt = 0.002;                   // time step (time)
-  double tolerance = 1e-4;             // eq. (14)
-  double velocity_tolerance = 1e-5;    // eq. (14b) (length / time)
+  double gravity = 1.0;               // |g| (length / time^2)
+  double fluid_density = 0.0;         // buoyancy: g_eff = g (1 - rho_f / rho)
+  double friction = 0.3;              // mu
+  double rolling_friction = 0.3;      // mu_r (docs/decisions/0010)
+  double rolling_length = 0.0;        // l_r (length); 0: the reduced radius (Material)
+  double cohesion_range = 0.005;      // d_c (length): 0.01 <r>
+  double settle_bond_number = 650.0;  // F_c / (m g_eff) while settling: sets the density
+  double dt = 0.002;                  // time step (time)
+  double tolerance = 1e-4;            // eq. (14)
+  double velocity_tolerance = 1e-5;   // eq. (14b) (length / time)
   int max_sweeps = 20000;
   // Settling runs in two phases: the collapse under the global criterion alone (cheap while
   // grains fly), then the approach to rest with the velocity criterion too (eq. 14b), which the
