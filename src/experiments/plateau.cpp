@@ -118,6 +118,7 @@ Plateau find_plateau(std::span<const double> t, std::span<const double> y, const
       mean /= static_cast<double>(run.size());
       const double scale = std::abs(mean);
       if (scale <= p.min_speed || scale == 0.0) continue;
+      if (scale * static_cast<double>(b - a) * width < p.min_displacement) continue;
       bool flat = true;
       double var = 0.0;
       for (double x : run) {

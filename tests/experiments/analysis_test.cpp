@@ -132,10 +132,29 @@ TEST(Plateau, MinimumSpeedRejectsASlowDrift) {
     c.t.push_back(s);
     c.y.push_back(10.0 - 1e-3 * s);
   }
-  EXPECT_TRUE(find_plateau(c.t, c.y).found);
   PlateauParams p;
+  p.min_displacement = 0.0;  // the drift covers 0.02: this tests the speed alone
+  EXPECT_TRUE(find_plateau(c.t, c.y, p).found);
   p.min_speed = 1e-2;
   EXPECT_FALSE(find_plateau(c.t, c.y, p).found);
+}
+
+// An intruder that seats itself into the surface: a short constant-speed jerk of 0.21 (a fifth of
+// a grain diameter) and rest. Without the displacement bound the finder reads the jerk as a
+// plateau; with the default bound (one diameter) it is no sinking velocity. The same shape over
+// 1.5 diameters is one, from the other side of the bound.
+TEST(Plateau, MinimumDisplacementRejectsASeatingJerk) {
+  const Curve jerk = three_phase(-1.5, 0.02, 0.12, 0.02, 6.0, 0.0, 1e-4, 5);
+  PlateauParams without;
+  without.min_displacement = 0.0;
+  const Plateau read = find_plateau(jerk.t, jerk.y, without);
+  ASSERT_TRUE(read.found);
+  EXPECT_NEAR(read.velocity, -1.5, 0.1);
+  EXPECT_FALSE(find_plateau(jerk.t, jerk.y).found);
+  const Curve sink = three_phase(-1.5, 0.1, 1.0, 0.1, 6.0, 0.0, 1e-4, 5);
+  const Plateau real = find_plateau(sink.t, sink.y);
+  ASSERT_TRUE(real.found);
+  EXPECT_NEAR(real.velocity, -1.5, 0.05);
 }
 
 }  // namespace

@@ -25,7 +25,11 @@ struct PlateauParams {
   double min_fraction = 0.3;      // the run spans at least this fraction of the moving phase
   int min_bins = 5;               // ... and at least this many bins
   double min_speed = 0.0;         // |v_mean| must exceed this (length / time)
-  double rest_fraction = 0.05;    // the moving phase ends once |y - y_end| stays below this x |D|
+  // The run must carry y at least this far, |v_mean| x its duration (length; 1 = one mean grain
+  // diameter in the project's units): an intruder seating itself into the surface by a fraction
+  // of a grain, then held, has no sinking velocity.
+  double min_displacement = 1.0;
+  double rest_fraction = 0.05;  // the moving phase ends once |y - y_end| stays below this x |D|
 };
 
 struct Plateau {
