@@ -22,10 +22,12 @@ target_compile_definitions(quicksand_app PRIVATE QS_SOURCE_DIR="${PROJECT_SOURCE
 
 # The presets of `quicksand reproduce`, embedded from examples/.
 file(READ ${PROJECT_SOURCE_DIR}/examples/study_quick.toml QS_PRESET_QUICK)
+file(READ ${PROJECT_SOURCE_DIR}/examples/study_standard.toml QS_PRESET_STANDARD)
 file(READ ${PROJECT_SOURCE_DIR}/examples/study_paper.toml QS_PRESET_PAPER)
 configure_file(study_presets.h.in ${CMAKE_CURRENT_BINARY_DIR}/study_presets.h @ONLY)
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS
              ${PROJECT_SOURCE_DIR}/examples/study_quick.toml
+             ${PROJECT_SOURCE_DIR}/examples/study_standard.toml
              ${PROJECT_SOURCE_DIR}/examples/study_paper.toml)
 
 add_executable(quicksand main.cpp)

@@ -18,7 +18,8 @@ void print_main_help(std::FILE* to) {
       "  check SCENE.toml   read and check a scene without running it\n"
       "  prepare PREP.toml  prepare a living-quicksand sample (deposit, settle, tune, remove)\n"
       "  study STUDY.toml   run a study grid (samples x densities x forces) and its report\n"
-      "  reproduce          the paper's study from nothing to the report (--preset quick|paper)\n"
+      "  reproduce          the paper's study from nothing to the report (--preset "
+      "quick|standard|paper)\n"
       "  help [COMMAND]     this text, or a command's options\n"
       "\n"
       "options:\n"
@@ -111,7 +112,8 @@ bool print_command_help(const std::string& command, std::FILE* to) {
   if (command == "study" || command == "reproduce") {
     std::fputs(
         "usage: quicksand study STUDY.toml [--set KEY=VALUE ...] [--out DIR] [--jobs N] [-q]\n"
-        "       quicksand reproduce [--preset quick|paper] [--set ...] [--out DIR] [--jobs N]\n"
+        "       quicksand reproduce [--preset quick|standard|paper] [--set ...] [--out DIR] "
+        "[--jobs N]\n"
         "       mpirun -np K quicksand study STUDY.toml --out DIR   (a build with QS_MPI=ON)\n"
         "\n"
         "Runs the grid of docs/study.md: each seed's sample is prepared once and reduced to\n"
@@ -121,7 +123,9 @@ bool print_command_help(const std::string& command, std::FILE* to) {
         "the same DIR: finished runs are kept, a half-written one is redone. Then DIR gets\n"
         "runs.csv, samples.csv and report/ (summary.json, figure tables, PNG and SVG\n"
         "figures, index.html). reproduce runs an embedded preset: quick (the default,\n"
-        "under 30 minutes on two cores) or paper (examples/study_paper.toml).\n",
+        "at most 20 minutes on two cores), standard (three densities, eleven forces,\n"
+        "examples/study_standard.toml) or paper (examples/study_paper.toml); their\n"
+        "costs are in docs/fidelity.md.\n",
         to);
     return true;
   }

@@ -1,5 +1,5 @@
 // quicksand study STUDY.toml [--set KEY=VALUE ...] [--out DIR] [--jobs N] [--quiet]
-// quicksand reproduce [--preset quick|paper] [--out DIR] [--jobs N] [--quiet]
+// quicksand reproduce [--preset quick|standard|paper] [--out DIR] [--jobs N] [--quiet]
 //
 // Runs the study grid (docs/study.md): samples, then penetration runs, on --jobs threads (default:
 // all cores) and, under mpirun, across ranks; resumes where a killed study stopped; then analyses
@@ -178,12 +178,14 @@ int reproduce_command(const std::vector<std::string>& arguments) {
       return exit_ok;
     }
     if (!args.positional.empty()) {
-      throw qs::io::InputError("quicksand reproduce: takes no file (use --preset quick|paper)");
+      throw qs::io::InputError(
+          "quicksand reproduce: takes no file (use --preset quick|standard|paper)");
     }
     if (args.preset) preset = *args.preset;
     const char* text = study_preset(preset);
     if (text == nullptr) {
-      throw qs::io::InputError("--preset: expected 'quick' or 'paper', got '" + preset + "'");
+      throw qs::io::InputError("--preset: expected 'quick', 'standard' or 'paper', got '" + preset +
+                               "'");
     }
     spec = parse_study_spec(text, "preset:" + preset, args.sets);
   } catch (const qs::io::InputError& e) {
