@@ -21,13 +21,14 @@ PulloutResult run_pullout(const PenetrationResult& pen, const PulloutParams& p) 
   const int intruder = pen.intruder;
   const auto k = static_cast<std::size_t>(intruder);
   World world = pen.world;
-  if (p.bond_intruder) world.set_can_bond(intruder, true);
+  if (p.restore_cohesion && p.bond_intruder) world.set_can_bond(intruder, true);
   const GrainStats grains = grain_stats(world, intruder);
   const Model& model = world.model();
 
-  // Release the push; the intruder keeps its own buoyant weight. Restore cohesion, then relax.
+  // Release the push; the intruder keeps its own buoyant weight. Restore cohesion (unless this is
+  // the control), then relax.
   world.mutable_state().force[k] = {};
-  r.bonds_restored = world.bond_closed_contacts();
+  if (p.restore_cohesion) r.bonds_restored = world.bond_closed_contacts();
   prep::RelaxParams relax;
   relax.max_time = p.relax_time;
   relax.window = std::min(1.0, p.relax_time);

@@ -148,6 +148,9 @@ struct PulloutParams {
   // "Completely restored" cohesion: also bond the intruder's closed contacts (the worst case;
   // false keeps the penetration rule that intruder contacts never bond).
   bool bond_intruder = true;
+  // false: the control without restored cohesion (no contact is re-bonded; the bonds the
+  // penetration left intact stay), which must need about the intruder's buoyant weight.
+  bool restore_cohesion = true;
   TimeStepParams time_step;
   double record_interval = 0.05;
 };
