@@ -16,11 +16,6 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-struct BondSite {
-  std::uint64_t key;
-  Vec2 site;
-};
-
 // Bonded pairs of the state with the midpoint of each pair (minimum image in x).
 std::vector<BondSite> bond_sites(const World& world) {
   const Model& m = world.model();
@@ -60,66 +55,73 @@ double disc_kinetic_energy(const Model& m, const State& s, std::size_t i) {
          0.5 * m.inertia[i] * s.angular_velocity[i] * s.angular_velocity[i];
 }
 
-// Sums the work of the steps into a budget (eq. E11). The kinetic entries are set at the end
-// from the states, so that the residual checks the sum of the steps' work against them.
-class BudgetAccumulator {
- public:
-  BudgetAccumulator(const World& world, int intruder) : intruder_(intruder) {
-    const Model& m = world.model();
-    const State& s = world.state();
-    const double fc = m.def.material.cohesion_force, dc = m.def.material.cohesion_range;
-    bond_energy_ = fc * dc;
-    kinetic_intruder_ = disc_kinetic_energy(m, s, static_cast<std::size_t>(intruder));
-    kinetic_grains_ = kinetic_energy(m, s) - kinetic_intruder_;
-  }
-  // Before each step: the intruder's velocity at its start.
-  void before_step(const World& world) {
-    const auto k = static_cast<std::size_t>(intruder_);
-    velocity_ = world.state().velocity[k];
-    spin_ = world.state().angular_velocity[k];
-  }
-  // After each step: its work (StepStats::work) into the sums.
-  void after_step(const World& world) {
-    const Model& m = world.model();
-    const State& s = world.state();
-    const auto k = static_cast<std::size_t>(intruder_);
-    const StepWork& w = world.last_stats().work;
-    const double dt = m.def.solver.dt;
-    const Vec2 load = s.force[k] + (m.mass[k] * m.gravity_scale[k]) * m.def.gravity;
-    const double drive = dt * (dot(load, 0.5 * (velocity_ + s.velocity[k])) +
-                               s.torque[k] * 0.5 * (spin_ + s.angular_velocity[k]));
-    sum_.drive += drive;
-    sum_.grain_gravity += w.external - drive;
-    cohesion_ -= w.cohesion;
-    sum_.rolling -= w.rolling;
-    sum_.sliding -= w.tangential;
-    sum_.impact -= w.normal;
-    sum_.drag -= w.drag;
-    broken_ += world.last_stats().bonds_broken;
-  }
-  // The budget from the start to now.
-  EnergyBudget budget(const World& world) const {
-    EnergyBudget b = sum_;
-    const Model& m = world.model();
-    const State& s = world.state();
-    const double intruder = disc_kinetic_energy(m, s, static_cast<std::size_t>(intruder_));
-    b.kinetic_intruder = intruder - kinetic_intruder_;
-    b.kinetic_grains = kinetic_energy(m, s) - intruder - kinetic_grains_;
-    b.bond_breaking = static_cast<double>(broken_) * bond_energy_;
-    b.cohesion_other = cohesion_ - b.bond_breaking;
-    return b;
-  }
+}  // namespace
 
- private:
-  int intruder_;
-  double bond_energy_ = 0.0;
-  double kinetic_intruder_ = 0.0, kinetic_grains_ = 0.0;
-  Vec2 velocity_;
-  double spin_ = 0.0;
-  EnergyBudget sum_;
-  double cohesion_ = 0.0;
-  long broken_ = 0;
-};
+BudgetAccumulator::BudgetAccumulator(const World& world, int intruder_disc)
+    : intruder(intruder_disc) {
+  const Model& m = world.model();
+  const State& s = world.state();
+  const double fc = m.def.material.cohesion_force, dc = m.def.material.cohesion_range;
+  bond_energy = fc * dc;
+  kinetic_intruder = disc_kinetic_energy(m, s, static_cast<std::size_t>(intruder));
+  kinetic_grains = kinetic_energy(m, s) - kinetic_intruder;
+}
+
+void BudgetAccumulator::before_step(const World& world) {
+  const auto k = static_cast<std::size_t>(intruder);
+  velocity = world.state().velocity[k];
+  spin = world.state().angular_velocity[k];
+}
+
+void BudgetAccumulator::after_step(const World& world) {
+  const Model& m = world.model();
+  const State& s = world.state();
+  const auto k = static_cast<std::size_t>(intruder);
+  const StepWork& w = world.last_stats().work;
+  const double dt = m.def.solver.dt;
+  const Vec2 load = s.force[k] + (m.mass[k] * m.gravity_scale[k]) * m.def.gravity;
+  const double drive = dt * (dot(load, 0.5 * (velocity + s.velocity[k])) +
+                             s.torque[k] * 0.5 * (spin + s.angular_velocity[k]));
+  sum.drive += drive;
+  sum.grain_gravity += w.external - drive;
+  cohesion -= w.cohesion;
+  sum.rolling -= w.rolling;
+  sum.sliding -= w.tangential;
+  sum.impact -= w.normal;
+  sum.drag -= w.drag;
+  broken += world.last_stats().bonds_broken;
+}
+
+EnergyBudget BudgetAccumulator::budget(const World& world) const {
+  EnergyBudget b = sum;
+  const Model& m = world.model();
+  const State& s = world.state();
+  const double now = disc_kinetic_energy(m, s, static_cast<std::size_t>(intruder));
+  b.kinetic_intruder = now - kinetic_intruder;
+  b.kinetic_grains = kinetic_energy(m, s) - now - kinetic_grains;
+  b.bond_breaking = static_cast<double>(broken) * bond_energy;
+  b.cohesion_other = cohesion - b.bond_breaking;
+  return b;
+}
+
+namespace {
+
+// A sample of the series at the current state; `stats` is the last step's (null at the start).
+void record_sample(PenetrationRun& run, const StepStats* stats) {
+  PenetrationResult& r = run.result;
+  const State& s = r.world.state();
+  const auto k = static_cast<std::size_t>(r.intruder);
+  PenetrationSample x;
+  x.time = s.time;
+  x.y = s.position[k].y;
+  x.vy = s.velocity[k].y;
+  x.depth_weight_fraction = depth_weight_fraction(s.position, run.weights, x.y, r.intruder);
+  x.bonds_broken = r.bonds_broken;
+  x.dt = r.world.model().def.solver.dt;
+  x.sweeps = stats ? stats->sweeps : 0;
+  x.energy = run.budget.budget(r.world);
+  r.series.push_back(x);
+}
 
 }  // namespace
 
@@ -159,21 +161,22 @@ int add_intruder(World& world, const IntruderParams& p) {
   return world.add_disc(d);
 }
 
-PenetrationResult run_penetration(const World& sample, const PenetrationParams& p) {
-  const auto wall_start = Clock::now();
-  PenetrationResult r;
+PenetrationRun start_penetration(const World& sample, const PenetrationParams& p) {
+  PenetrationRun run;
+  run.params = p;
+  PenetrationResult& r = run.result;
   const prep::VolumeFraction vf = prep::measure_volume_fraction(sample);
   r.volume_fraction = vf.bulk;
   r.volume_fraction_whole = vf.whole;
   const GrainStats grains = grain_stats(sample);
 
-  World world = sample;
+  r.world = sample;
+  World& world = r.world;
   if (p.fluid_viscosity != sample.model().def.fluid_viscosity) {
     world.set_fluid_viscosity(p.fluid_viscosity);
   }
-  if (p.tolerance > 0.0) world.mutable_def().solver.tolerance = p.tolerance;
-  const std::vector<BondSite> initial = bond_sites(world);
-  r.bonds_initial = static_cast<int>(initial.size());
+  run.initial_bonds = bond_sites(world);
+  r.bonds_initial = static_cast<int>(run.initial_bonds.size());
   const int intruder = add_intruder(world, p.intruder);
   const auto k = static_cast<std::size_t>(intruder);
   const Model& model = world.model();
@@ -184,95 +187,106 @@ PenetrationResult run_penetration(const World& sample, const PenetrationParams& 
   r.cohesion_force = model.def.material.cohesion_force;
   r.force_over_cohesion = p.force_over_cohesion;
   r.drive_force = p.force_over_cohesion * r.cohesion_force;
-  const double push = p.force_includes_weight ? r.drive_force - r.intruder_weight : r.drive_force;
+  run.push = p.force_includes_weight ? r.drive_force - r.intruder_weight : r.drive_force;
   r.x_start = world.state().position[k].x;
   r.y_start = world.state().position[k].y;
 
   // Units of eq. (E6): <r> and g_eff of the grains.
   const double g_eff = g * grains.mean_gravity_scale;
-  const double rest_speed = p.rest_speed * std::sqrt(g_eff * grains.mean_radius);
-  const double rest_time = p.rest_time * std::sqrt(grains.mean_radius / g_eff);
-  const double floor_level =
+  run.rest_speed = p.rest_speed * std::sqrt(g_eff * grains.mean_radius);
+  run.rest_time = p.rest_time * std::sqrt(grains.mean_radius / g_eff);
+  run.floor_level =
       floor_height(world) + r.intruder_radius + p.floor_margin * 2.0 * grains.mean_radius;
-  const std::vector<double> weights = disc_weights(world);
-  BudgetAccumulator budget(world, intruder);
+  run.weights = disc_weights(world);
+  run.sample_solver = sample.model().def.solver;
+  run.start_time = world.state().time;
+  run.budget = BudgetAccumulator(world, intruder);
+  record_sample(run, nullptr);
+  run.next_record = run.start_time + p.record_interval;
+  run.rest_since = run.start_time;
+  return run;
+}
 
-  auto record = [&](const StepStats* st) {
-    const State& s = world.state();
-    PenetrationSample x;
-    x.time = s.time;
-    x.y = s.position[k].y;
-    x.vy = s.velocity[k].y;
-    x.depth_weight_fraction = depth_weight_fraction(s.position, weights, x.y, intruder);
-    x.bonds_broken = r.bonds_broken;
-    x.dt = model.def.solver.dt;
-    x.sweeps = st ? st->sweeps : 0;
-    x.energy = budget.budget(world);
-    r.series.push_back(x);
-  };
-  const double base_tolerance = sample.model().def.solver.velocity_tolerance;
-  const double t0 = world.state().time;
-  record(nullptr);
-  double next_record = t0 + p.record_interval;
-  double rest_since = t0;
-  double sweeps = 0.0;
-  while (true) {
-    world.mutable_state().force[k] = {0.0, -push};
-    set_time_step(world,
-                  choose_time_step(world, p.time_step, std::abs(push) / model.mass[k], intruder),
-                  base_tolerance);
-    budget.before_step(world);
-    world.step();
-    budget.after_step(world);
-    const StepStats& st = world.last_stats();
-    ++r.steps;
-    sweeps += st.sweeps;
-    r.steps_capped += st.hit_cap ? 1 : 0;
-    r.bonds_broken += st.bonds_broken;
-    r.bonds_formed += st.bonds_formed;
-    const State& s = world.state();
-    if (s.time >= next_record) {
-      record(&st);
-      next_record += p.record_interval;
-    }
-    if (length(s.velocity[k]) >= rest_speed) rest_since = s.time;
-    if (s.position[k].y <= floor_level) {
-      r.stop = StopReason::reached_floor;
-      break;
-    }
-    if (s.time - rest_since >= rest_time) {
-      r.stop = StopReason::at_rest;
-      break;
-    }
-    if (s.time - t0 >= p.max_time) {
-      r.stop = StopReason::max_time;
-      break;
-    }
+bool step_penetration(PenetrationRun& run) {
+  if (run.ended) return true;
+  const PenetrationParams& p = run.params;
+  PenetrationResult& r = run.result;
+  World& world = r.world;
+  const int intruder = r.intruder;
+  const auto k = static_cast<std::size_t>(intruder);
+  const Model& model = world.model();
+  world.mutable_state().force[k] = {0.0, -run.push};
+  set_time_step(world,
+                choose_time_step(world, p.time_step, std::abs(run.push) / model.mass[k], intruder),
+                run.sample_solver.velocity_tolerance);
+  if (p.tolerance > 0.0) world.mutable_def().solver.tolerance = p.tolerance;
+  run.budget.before_step(world);
+  world.step();
+  run.budget.after_step(world);
+  const StepStats& st = world.last_stats();
+  ++r.steps;
+  run.sweeps += st.sweeps;
+  r.steps_capped += st.hit_cap ? 1 : 0;
+  r.bonds_broken += st.bonds_broken;
+  r.bonds_formed += st.bonds_formed;
+  const State& s = world.state();
+  if (s.time >= run.next_record) {
+    record_sample(run, &st);
+    run.next_record += p.record_interval;
   }
-  if (r.series.back().time < world.state().time) record(&world.last_stats());
+  if (length(s.velocity[k]) >= run.rest_speed) run.rest_since = s.time;
+  if (s.position[k].y <= run.floor_level) {
+    r.stop = StopReason::reached_floor;
+    run.ended = true;
+  } else if (s.time - run.rest_since >= run.rest_time) {
+    r.stop = StopReason::at_rest;
+    run.ended = true;
+  } else if (s.time - run.start_time >= p.max_time) {
+    r.stop = StopReason::max_time;
+    run.ended = true;
+  }
+  return run.ended;
+}
+
+double run_seconds(const PenetrationRun& run) {
+  return run.result.seconds + std::chrono::duration<double>(Clock::now() - run.clock_start).count();
+}
+
+PenetrationResult finish_penetration(PenetrationRun&& run) {
+  PenetrationResult& r = run.result;
+  World& world = r.world;
+  const auto k = static_cast<std::size_t>(r.intruder);
+  if (r.series.back().time < world.state().time) record_sample(run, &world.last_stats());
   world.mutable_state().force[k] = {};
-  world.mutable_def().solver = sample.model().def.solver;
+  world.mutable_def().solver = run.sample_solver;
 
   const State& s = world.state();
   r.reached_floor = r.stop == StopReason::reached_floor;
-  r.depth_weight_fraction = depth_weight_fraction(s.position, weights, s.position[k].y, intruder);
+  r.depth_weight_fraction =
+      depth_weight_fraction(s.position, run.weights, s.position[k].y, r.intruder);
   r.depth = r.y_start - s.position[k].y;
   std::vector<double> ts, ys;
   for (const PenetrationSample& x : r.series) {
     ts.push_back(x.time);
     ys.push_back(x.y);
   }
-  r.plateau = find_plateau(ts, ys, p.plateau);
+  r.plateau = find_plateau(ts, ys, run.params.plateau);
   r.has_plateau = r.plateau.found && r.plateau.velocity < 0.0;
   r.average_velocity = r.has_plateau ? -r.plateau.velocity : 0.0;
   r.average_velocity_error = r.has_plateau ? r.plateau.error : 0.0;
-  r.broken_bond_sites = broken_sites(initial, world);
-  r.energy = budget.budget(world);
-  r.time = s.time - t0;
-  r.mean_sweeps = r.steps > 0 ? sweeps / static_cast<double>(r.steps) : 0.0;
-  r.world = std::move(world);
-  r.seconds = std::chrono::duration<double>(Clock::now() - wall_start).count();
-  return r;
+  r.broken_bond_sites = broken_sites(run.initial_bonds, world);
+  r.energy = run.budget.budget(world);
+  r.time = s.time - run.start_time;
+  r.mean_sweeps = r.steps > 0 ? run.sweeps / static_cast<double>(r.steps) : 0.0;
+  r.seconds = run_seconds(run);
+  return std::move(r);
+}
+
+PenetrationResult run_penetration(const World& sample, const PenetrationParams& p) {
+  PenetrationRun run = start_penetration(sample, p);
+  while (!step_penetration(run)) {
+  }
+  return finish_penetration(std::move(run));
 }
 
 std::string series_csv(const PenetrationResult& result) {

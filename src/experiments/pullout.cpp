@@ -15,15 +15,19 @@ namespace {
 using Clock = std::chrono::steady_clock;
 }  // namespace
 
-PulloutResult run_pullout(const PenetrationResult& pen, const PulloutParams& p) {
-  const auto wall_start = Clock::now();
-  PulloutResult r;
-  const int intruder = pen.intruder;
-  const auto k = static_cast<std::size_t>(intruder);
-  World world = pen.world;
-  if (p.bond_intruder) world.set_can_bond(intruder, true);
-  const GrainStats grains = grain_stats(world, intruder);
-  const Model& model = world.model();
+PulloutRun start_pullout(const PenetrationResult& pen, const PulloutParams& p) {
+  PulloutRun run;
+  run.params = p;
+  run.intruder = pen.intruder;
+  run.drive_force = pen.drive_force;
+  run.intruder_weight = pen.intruder_weight;
+  run.cohesion_force = pen.cohesion_force;
+  PulloutResult& r = run.result;
+  const auto k = static_cast<std::size_t>(run.intruder);
+  r.world = pen.world;
+  World& world = r.world;
+  if (p.bond_intruder) world.set_can_bond(run.intruder, true);
+  const GrainStats grains = grain_stats(world, run.intruder);
 
   // Release the push; the intruder keeps its own buoyant weight. Restore cohesion, then relax.
   world.mutable_state().force[k] = {};
@@ -38,45 +42,73 @@ PulloutResult run_pullout(const PenetrationResult& pen, const PulloutParams& p) 
   r.relax_displacement = relaxed.max_displacement;
 
   // The ramp (eq. E7): F(t) = F_0 2^(t / T_2), F_0 = start_over_weight W_I.
-  const double y_rest = world.state().position[k].y;
-  const double escape = p.escape_distance * 2.0 * grains.mean_radius;
-  const double f_max = p.max_force_over_cohesion * pen.cohesion_force;
-  const double f0 = p.start_over_weight * pen.intruder_weight;
-  const SolverSettings base = world.model().def.solver;
-  const double t0 = world.state().time;
-  double next_record = t0;
-  double force = f0;
-  while (true) {
-    const double t = world.state().time - t0;
-    force = f0 * std::exp2(t / p.doubling_time);
-    world.mutable_state().force[k] = {0.0, force};
-    set_time_step(world, choose_time_step(world, p.time_step, force / model.mass[k], intruder),
-                  base.velocity_tolerance);
-    world.step();
-    ++r.steps;
-    r.bonds_broken += world.last_stats().bonds_broken;
-    const double rise = world.state().position[k].y - y_rest;
-    if (world.state().time >= next_record) {
-      r.series.push_back({world.state().time - t0, force, rise});
-      next_record += p.record_interval;
-    }
-    if (rise >= escape) {
-      r.escaped = true;
-      break;
-    }
-    if (force > f_max) break;
+  run.y_rest = world.state().position[k].y;
+  run.escape = p.escape_distance * 2.0 * grains.mean_radius;
+  run.max_force = p.max_force_over_cohesion * pen.cohesion_force;
+  run.start_force = p.start_over_weight * pen.intruder_weight;
+  run.base_solver = world.model().def.solver;
+  run.start_time = world.state().time;
+  run.next_record = run.start_time;
+  run.force = run.start_force;
+  return run;
+}
+
+bool step_pullout(PulloutRun& run) {
+  if (run.ended) return true;
+  const PulloutParams& p = run.params;
+  PulloutResult& r = run.result;
+  World& world = r.world;
+  const auto k = static_cast<std::size_t>(run.intruder);
+  const double t = world.state().time - run.start_time;
+  run.force = run.start_force * std::exp2(t / p.doubling_time);
+  world.mutable_state().force[k] = {0.0, run.force};
+  set_time_step(
+      world, choose_time_step(world, p.time_step, run.force / world.model().mass[k], run.intruder),
+      run.base_solver.velocity_tolerance);
+  world.step();
+  ++r.steps;
+  r.bonds_broken += world.last_stats().bonds_broken;
+  const double rise = world.state().position[k].y - run.y_rest;
+  if (world.state().time >= run.next_record) {
+    r.series.push_back({world.state().time - run.start_time, run.force, rise});
+    run.next_record += p.record_interval;
   }
-  r.series.push_back({world.state().time - t0, force, world.state().position[k].y - y_rest});
+  if (rise >= run.escape) {
+    r.escaped = true;
+    run.ended = true;
+  } else if (run.force > run.max_force) {
+    run.ended = true;
+  }
+  return run.ended;
+}
+
+double run_seconds(const PulloutRun& run) {
+  return run.result.seconds + std::chrono::duration<double>(Clock::now() - run.clock_start).count();
+}
+
+PulloutResult finish_pullout(PulloutRun&& run) {
+  PulloutResult& r = run.result;
+  World& world = r.world;
+  const auto k = static_cast<std::size_t>(run.intruder);
+  const double force = run.force;
+  r.series.push_back(
+      {world.state().time - run.start_time, force, world.state().position[k].y - run.y_rest});
   world.mutable_state().force[k] = {};
-  world.mutable_def().solver = base;
+  world.mutable_def().solver = run.base_solver;
   r.pull_force = force;
-  r.pull_force_over_drive = pen.drive_force > 0.0 ? force / pen.drive_force : 0.0;
-  r.pull_force_over_weight = pen.intruder_weight > 0.0 ? force / pen.intruder_weight : 0.0;
-  r.pull_force_over_cohesion = pen.cohesion_force > 0.0 ? force / pen.cohesion_force : 0.0;
-  r.time = world.state().time - t0;
-  r.world = std::move(world);
-  r.seconds = std::chrono::duration<double>(Clock::now() - wall_start).count();
-  return r;
+  r.pull_force_over_drive = run.drive_force > 0.0 ? force / run.drive_force : 0.0;
+  r.pull_force_over_weight = run.intruder_weight > 0.0 ? force / run.intruder_weight : 0.0;
+  r.pull_force_over_cohesion = run.cohesion_force > 0.0 ? force / run.cohesion_force : 0.0;
+  r.time = world.state().time - run.start_time;
+  r.seconds = run_seconds(run);
+  return std::move(r);
+}
+
+PulloutResult run_pullout(const PenetrationResult& pen, const PulloutParams& p) {
+  PulloutRun run = start_pullout(pen, p);
+  while (!step_pullout(run)) {
+  }
+  return finish_pullout(std::move(run));
 }
 
 text::Json summary_json(const PulloutResult& r) {

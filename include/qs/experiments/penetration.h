@@ -3,6 +3,7 @@
 // prep::prepare_sample returns it.
 #pragma once
 
+#include <chrono>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -123,6 +124,75 @@ struct PenetrationResult {
 
 PenetrationResult run_penetration(const World& sample, const PenetrationParams& params);
 
+// An initial bond of the sample and where it was (the pair's midpoint, minimum image in x).
+struct BondSite {
+  std::uint64_t key = 0;  // ContactMemory::key()
+  Vec2 site;
+};
+
+// The running sums of an EnergyBudget over a penetration's steps (eq. E11): before_step and
+// after_step around every step, budget() for the budget from the start to now. The kinetic
+// entries come from the states, so that the residual checks the steps' work against them. Every
+// field is state a checkpoint keeps (apps/quicksand/experiment_state.cpp).
+struct BudgetAccumulator {
+  BudgetAccumulator() = default;
+  BudgetAccumulator(const World& world, int intruder_disc);
+  void before_step(const World& world);  // the intruder's velocity at the step's start
+  void after_step(const World& world);   // the step's work (StepStats::work) into the sums
+  EnergyBudget budget(const World& world) const;
+
+  int intruder = -1;
+  double bond_energy = 0.0;       // F_c d_c
+  double kinetic_intruder = 0.0;  // at the start
+  double kinetic_grains = 0.0;    // at the start
+  Vec2 velocity;                  // the intruder's at the start of the current step
+  double spin = 0.0;
+  EnergyBudget sum;       // the work sums (kinetic and bond entries unused)
+  double cohesion = 0.0;  // work against cohesion
+  long broken = 0;        // bonds broken
+};
+
+// The same penetration advanced one step at a time, so that a command can checkpoint it between
+// two steps and continue it bit for bit (apps/quicksand/experiment_state.cpp saves every field):
+//   PenetrationRun run = start_penetration(sample, params);
+//   while (!step_penetration(run)) {}
+//   PenetrationResult result = finish_penetration(std::move(run));
+// is run_penetration. Everything the loop carries from one step to the next is here.
+struct PenetrationRun {
+  PenetrationParams params;
+  // The summary and series so far; result.world is the world being stepped (sample + intruder).
+  PenetrationResult result;
+  // Fixed at the start, from the sample (docs/experiments.md eq. E6 and the floor margin).
+  double push = 0.0;             // force added on the intruder, downwards (force)
+  double rest_speed = 0.0;       // length / time
+  double rest_time = 0.0;        // time
+  double floor_level = 0.0;      // intruder centre height that counts as on the floor (length)
+  double start_time = 0.0;       // the sample's time at the start
+  SolverSettings sample_solver;  // the sample's settings, given back at the end
+  std::vector<BondSite> initial_bonds;  // sorted by key
+  BudgetAccumulator budget;             // the energy budget so far
+  // Derived from the world's model (disc_weights), not saved: (discs x 1) force.
+  std::vector<double> weights;
+  // The loop's counters.
+  double next_record = 0.0;  // time of the next series sample
+  double rest_since = 0.0;   // time since which the intruder has been slower than rest_speed
+  double sweeps = 0.0;       // sweeps summed over the steps
+  bool ended = false;
+  // Wall clock of this process's part of the run; result.seconds holds the earlier parts.
+  std::chrono::steady_clock::time_point clock_start = std::chrono::steady_clock::now();
+};
+
+// Adds the intruder to a copy of `sample` and records the first series sample.
+PenetrationRun start_penetration(const World& sample, const PenetrationParams& params);
+// One step with the push and eq. (E5)'s time step; true once the run has ended (and from then
+// on, without stepping).
+bool step_penetration(PenetrationRun& run);
+// The result of an ended run: final sample, plateau, depth, broken-bond sites, and the world
+// with the push removed and the sample's solver settings back.
+PenetrationResult finish_penetration(PenetrationRun&& run);
+// Wall-clock seconds of the run so far, every process's part included.
+double run_seconds(const PenetrationRun& run);
+
 // The run's time series as a CSV table (header and rows: time, y, vy, depth_weight_fraction,
 // bonds_broken, dt, sweeps, and the energy budget so far: energy_drive, energy_grain_gravity,
 // energy_kinetic, energy_bond_breaking, energy_cohesion_other, energy_rolling, energy_sliding,
@@ -178,5 +248,36 @@ PulloutResult run_pullout(const PenetrationResult& penetration, const PulloutPar
 
 // The pull-out's summary (docs/experiments.md section 3) as the JSON object of its summary.json.
 text::Json summary_json(const PulloutResult& result);
+
+// The pull-out advanced one step of its ramp at a time, as PenetrationRun is for the
+// penetration: start_pullout releases the push, restores cohesion and relaxes (in one go), and
+// each step_pullout is one step of the ramp (eq. E7). run_pullout is start, step until true,
+// finish.
+struct PulloutRun {
+  PulloutParams params;
+  PulloutResult result;  // result.world is the world being stepped
+  int intruder = -1;
+  // From the penetration.
+  double drive_force = 0.0;      // F_d (force)
+  double intruder_weight = 0.0;  // W_I (force)
+  double cohesion_force = 0.0;   // F_c (force)
+  // Fixed once relaxed.
+  double y_rest = 0.0;       // the intruder's height after the relaxation (length)
+  double escape = 0.0;       // rise that counts as out (length)
+  double max_force = 0.0;    // give up above this pull (force)
+  double start_force = 0.0;  // F_0 (force)
+  double start_time = 0.0;   // the ramp's t = 0
+  SolverSettings base_solver;
+  // The ramp's counters.
+  double next_record = 0.0;
+  double force = 0.0;  // the pull of the last step (force)
+  bool ended = false;
+  std::chrono::steady_clock::time_point clock_start = std::chrono::steady_clock::now();
+};
+
+PulloutRun start_pullout(const PenetrationResult& penetration, const PulloutParams& params);
+bool step_pullout(PulloutRun& run);
+PulloutResult finish_pullout(PulloutRun&& run);
+double run_seconds(const PulloutRun& run);
 
 }  // namespace qs::experiments
