@@ -3,6 +3,10 @@ add_library(quicksand_app
   args.cpp
   check_command.cpp
   child_process.cpp
+  experiment_command.cpp
+  experiment_run.cpp
+  experiment_spec.cpp
+  experiment_state.cpp
   help.cpp
   progress.cpp
   resume_command.cpp
@@ -13,6 +17,7 @@ add_library(quicksand_app
   prepare_spec.cpp
   study_command.cpp
   study_spec.cpp
+  view_command.cpp
 )
 target_include_directories(quicksand_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
                                                 ${CMAKE_CURRENT_BINARY_DIR})

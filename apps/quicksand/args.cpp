@@ -1,6 +1,7 @@
 #include "args.h"
 
 #include <algorithm>
+#include <cmath>
 
 #include "io/error.h"
 #include "text/numbers.h"
@@ -37,10 +38,11 @@ Args parse_args(const std::vector<std::string>& args, const std::string& command
       throw InputError(who + ": unknown option '" + arg + "' (" + qs::io::suggest(arg, known) +
                        ")");
     }
-    const bool flag = arg == "--force" || arg == "--quiet";
+    const bool flag =
+        arg == "--quiet" || arg == "--replace" || (arg == "--force" && command != "penetrate");
     if (flag) {
       if (inline_value) throw InputError(who + ": option '" + arg + "' takes no value");
-      (arg == "--force" ? out.force : out.quiet) = true;
+      (arg == "--quiet" ? out.quiet : out.force) = true;
       continue;
     }
     std::string value;
@@ -77,6 +79,28 @@ Args parse_args(const std::vector<std::string>& args, const std::string& command
       out.kill_after_tasks = static_cast<int>(*n);
     } else if (arg == "--preset") {
       out.preset = value;
+    } else if (arg == "--force") {
+      const std::optional<double> f = qs::text::parse_double(value);
+      if (!f || !std::isfinite(*f) || *f <= 0.0) {
+        throw InputError(who + ": --force expects the drive force over F_c, a finite number > 0, " +
+                         "got '" + value + "'");
+      }
+      out.drive = value;
+    } else if (arg == "--depths") {
+      std::string list;
+      std::size_t start = 0;
+      while (start <= value.size()) {
+        const std::size_t comma = std::min(value.find(',', start), value.size());
+        const std::string item = value.substr(start, comma - start);
+        const std::optional<double> f = qs::text::parse_double(item);
+        if (!f || !(*f > 0.0 && *f < 1.0)) {
+          throw InputError(who + ": --depths expects depth fractions in (0, 1) separated by " +
+                           "commas, got '" + item + "' in '" + value + "'");
+        }
+        list += (list.empty() ? "" : ", ") + qs::text::format_number(*f);
+        start = comma + 1;
+      }
+      out.depths = "[" + list + "]";
     }
   }
   return out;
@@ -98,7 +122,7 @@ void claim_output_folder(const std::filesystem::path& folder, bool force,
   if (!force || !earlier_run) {
     throw InputError("output folder " + folder.string() + " is not empty (" +
                      (earlier_run
-                          ? "it holds an earlier run: add --force to replace it, or choose --out"
+                          ? "it holds an earlier run: add --replace to replace it, or choose --out"
                           : "and holds no quicksand run: choose another --out") +
                      ")");
   }

@@ -18,13 +18,16 @@ struct Args {
   std::optional<int> seeds;             // prepare: number of seeds
   std::optional<int> jobs;              // prepare, study: worker threads
   std::optional<std::string> preset;    // reproduce
-  bool force = false;
+  std::optional<std::string> drive;     // penetrate: --force F (F_d / F_c), checked finite > 0
+  std::optional<std::string> depths;    // shear: --depths f1,f2,... as a TOML array
+  bool force = false;  // replace an earlier output (--replace; --force where it takes no value)
   bool quiet = false;
   bool help = false;
 };
 
 // Parses `args` of `command`, accepting only the options in `allowed` (e.g. {"--set", "--out"};
-// --help is always accepted). Throws qs::io::InputError with a one-line message.
+// --help is always accepted). `penetrate` reads --force as its drive force, every other command
+// as the flag that --replace also is. Throws qs::io::InputError with a one-line message.
 Args parse_args(const std::vector<std::string>& args, const std::string& command,
                 const std::vector<std::string>& allowed);
 

@@ -2,6 +2,7 @@
 // 0 success, 1 a failure while running (e.g. a disk error), 2 bad usage or bad input.
 #pragma once
 
+#include <cstdio>
 #include <string>
 #include <vector>
 
@@ -17,6 +18,10 @@ int check_command(const std::vector<std::string>& args);
 int prepare_command(const std::vector<std::string>& args);
 int study_command(const std::vector<std::string>& args);
 int reproduce_command(const std::vector<std::string>& args);
+int penetrate_command(const std::vector<std::string>& args);
+int pullout_command(const std::vector<std::string>& args);
+int shear_command(const std::vector<std::string>& args);
+int view_command(const std::vector<std::string>& args);
 
 // Help texts.
 void print_main_help(std::FILE* to);

@@ -19,6 +19,10 @@ void print_main_help(std::FILE* to) {
       "  prepare PREP.toml  prepare a living-quicksand sample (deposit, settle, tune, remove)\n"
       "  study STUDY.toml   run a study grid (samples x densities x forces) and its report\n"
       "  reproduce          the paper's study from nothing to the report (--preset quick|paper)\n"
+      "  penetrate DIR      push an intruder into a prepared sample with --force F (F_d / F_c)\n"
+      "  pullout DIR        pull the intruder of a penetrate run out with restored cohesion\n"
+      "  shear DIR          shear strength against depth, intact and collapsed sample\n"
+      "  view DIR           an animated page (view.html) of a run's frames, for any browser\n"
       "  help [COMMAND]     this text, or a command's options\n"
       "\n"
       "options:\n"
@@ -26,8 +30,11 @@ void print_main_help(std::FILE* to) {
       "  --version          version, git revision and build flags\n"
       "\n"
       "Try:  quicksand run examples/settling_pile.toml --out out/pile\n"
-      "      quicksand reproduce --out out/quick\n"
-      "Scene keys and output formats: docs/scene-format.md\n",
+      "      quicksand prepare examples/prepare.toml --out out/sample\n"
+      "      quicksand penetrate out/sample --force 1 --out out/push\n"
+      "      quicksand view out/push\n"
+      "Without --out a command writes into out/NAME (NAME: its input's name; see its --help).\n"
+      "Scene keys and output formats: docs/scene-format.md; experiments: docs/experiment-runs.md\n",
       to);
 }
 
@@ -52,7 +59,8 @@ bool print_command_help(const std::string& command, std::FILE* to) {
         "                       --set solver.dt=0.005 --set particles.0.count=200\n"
         "                       (VALUE is TOML; a bare word is taken as a string)\n"
         "  --out DIR            output folder\n"
-        "  --force              replace an earlier run in DIR (only a folder with a manifest)\n"
+        "  --replace            replace an earlier run in DIR (only a folder with a manifest;\n"
+        "                       --force is the same)\n"
         "  -q, --quiet          no progress display\n"
         "  --kill-after-step N  testing: kill the process (SIGKILL) right after step N\n",
         to);
@@ -62,9 +70,10 @@ bool print_command_help(const std::string& command, std::FILE* to) {
     std::fputs(
         "usage: quicksand resume DIR [--quiet]\n"
         "\n"
-        "Continues the run in DIR from DIR/checkpoint.qsc. Outputs written after that\n"
-        "checkpoint are dropped and written again, so the folder ends exactly as an\n"
-        "uninterrupted run would have left it (same state, same series.csv, same frames).\n"
+        "Continues the run in DIR from DIR/checkpoint.qsc: a scene's (quicksand run) or an\n"
+        "experiment's (penetrate, pullout, shear). Outputs written after that checkpoint\n"
+        "are dropped and written again, so the folder ends exactly as an uninterrupted run\n"
+        "would have left it (same state, same series.csv, same frames).\n"
         "\n"
         "options:\n"
         "  -q, --quiet          no progress display\n"
@@ -89,8 +98,9 @@ bool print_command_help(const std::string& command, std::FILE* to) {
         "Prepares a sample as docs/preparation.md says: ballistic deposition, settling with\n"
         "cohesion, the barely-stable cohesive force (1 % bracket), loose-end removal\n"
         "([removal] mode none, to_target or all), and a stability check. Writes into DIR\n"
-        "(default runs/<file name>):\n"
-        "  sample.qsc    the sample (grains, bonds, F_c): input of every later experiment\n"
+        "(default out/<file name>):\n"
+        "  sample.qsc    the sample (grains, bonds, F_c): the input of quicksand penetrate\n"
+        "                and quicksand shear (DIR is their SAMPLE_DIR)\n"
         "  summary.json  volume_fraction, volume_fraction_before_removal, bond_number,\n"
         "                cohesive_force, particles, removed, seed, timings\n"
         "  fig1a.png     the maximal-density structure; fig1b.png after removal\n"
@@ -102,9 +112,10 @@ bool print_command_help(const std::string& command, std::FILE* to) {
         "                   DIR/seeds.csv and seeds.json with the ranges of the maximal and\n"
         "                   minimal volume fractions\n"
         "  --jobs N         samples prepared at once with --seeds (default: all cores)\n"
-        "  --force          replace an earlier preparation in DIR (one with a summary)\n"
+        "  --replace        replace an earlier preparation in DIR (one with a summary;\n"
+        "                   --force is the same)\n"
         "  -q, --quiet      no messages\n"
-        "Example: quicksand prepare examples/prepare.toml --out runs/sample\n",
+        "Example: quicksand prepare examples/prepare.toml --out out/sample\n",
         to);
     return true;
   }
@@ -114,6 +125,7 @@ bool print_command_help(const std::string& command, std::FILE* to) {
         "       quicksand reproduce [--preset quick|paper] [--set ...] [--out DIR] [--jobs N]\n"
         "       mpirun -np K quicksand study STUDY.toml --out DIR   (a build with QS_MPI=ON)\n"
         "\n"
+        "Default DIR: out/<study file name>, out/reproduce_<preset>.\n"
         "Runs the grid of docs/study.md: each seed's sample is prepared once and reduced to\n"
         "every density; every (density, seed, intruder position, force) is one penetration\n"
         "run. Runs go in parallel on --jobs threads (default: all cores) and are shared\n"
@@ -122,6 +134,95 @@ bool print_command_help(const std::string& command, std::FILE* to) {
         "runs.csv, samples.csv and report/ (summary.json, figure tables, PNG and SVG\n"
         "figures, index.html). reproduce runs an embedded preset: quick (the default,\n"
         "under 30 minutes on two cores) or paper (examples/study_paper.toml).\n",
+        to);
+    return true;
+  }
+  if (command == "penetrate") {
+    std::fputs(
+        "usage: quicksand penetrate SAMPLE_DIR --force F [--set KEY=VALUE ...] [--out DIR]\n"
+        "                           [--replace] [--quiet]\n"
+        "\n"
+        "Puts an intruder on the surface of the sample that quicksand prepare wrote into\n"
+        "SAMPLE_DIR and drives it down with the constant force F_d = F x F_c until it rests,\n"
+        "reaches the floor or penetration.max_time passes (docs/experiments.md section 2).\n"
+        "Writes into DIR (default out/<sample folder name>_F<F>):\n"
+        "  summary.json         force_over_cohesion, depth_weight_fraction (w/w_T),\n"
+        "                       average_velocity (+ _error; null without a plateau),\n"
+        "                       has_plateau, reached_floor, bonds_broken, volume_fraction, ...\n"
+        "  series.csv           time, y, vy, depth_weight_fraction, bonds_broken, dt, sweeps,\n"
+        "                       energy_* (the energy budget so far)\n"
+        "  series.pvd, frames/  ParaView frames; images/ PNG snapshots\n"
+        "  experiment.toml      every parameter, defaults included\n"
+        "  checkpoint.qsc, manifest.json   (continue a killed run with quicksand resume DIR)\n"
+        "\n"
+        "options:\n"
+        "  --force F            the drive force over the sample's F_c, a number > 0\n"
+        "  --set KEY=VALUE      penetration.intruder_x, intruder_radius_factor,\n"
+        "                       intruder_density_factor, force_includes_weight, max_time,\n"
+        "                       rest_time, rest_speed, record_interval, fluid_viscosity, dt_max,\n"
+        "                       step_fraction, floor_margin, tolerance; output.frame_interval,\n"
+        "                       image_interval, checkpoint_interval (time), image_width,\n"
+        "                       image_field (docs/experiment-runs.md)\n"
+        "  --out DIR            output folder\n"
+        "  --replace            replace an earlier run in DIR (only a folder with a manifest)\n"
+        "  -q, --quiet          no progress display\n"
+        "  --kill-after-step N  testing: kill the process (SIGKILL) right after step N\n"
+        "Example: quicksand penetrate out/sample --force 1.5 --set penetration.max_time=30\n",
+        to);
+    return true;
+  }
+  if (command == "pullout") {
+    std::fputs(
+        "usage: quicksand pullout RUN_DIR [--set KEY=VALUE ...] [--out DIR] [--replace] [-q]\n"
+        "\n"
+        "From the end of the penetration in RUN_DIR (a quicksand penetrate folder): releases\n"
+        "the push, restores cohesion on every closed contact, relaxes, then pulls the intruder\n"
+        "up with a force doubling every pullout.doubling_time until it has risen one grain\n"
+        "diameter (docs/experiments.md section 3). Writes into DIR (default\n"
+        "out/<run folder name>_pullout) summary.json (pull_force_over_drive,\n"
+        "pull_force_over_weight, pull_force_over_cohesion, escaped, bonds_restored, ...),\n"
+        "series.csv (time, force, rise), frames, images, experiment.toml, checkpoint.qsc and\n"
+        "manifest.json.\n"
+        "\n"
+        "options:\n"
+        "  --set KEY=VALUE      pullout.relax_time, start_over_weight, doubling_time,\n"
+        "                       escape_distance, max_force_over_cohesion, bond_intruder,\n"
+        "                       record_interval, dt_max, step_fraction; output.* as penetrate\n"
+        "  --out DIR, --replace, -q, --kill-after-step N   as penetrate\n",
+        to);
+    return true;
+  }
+  if (command == "shear") {
+    std::fputs(
+        "usage: quicksand shear SAMPLE_DIR [--depths f1,f2,...] [--set KEY=VALUE ...]\n"
+        "                       [--out DIR] [--replace] [--quiet]\n"
+        "\n"
+        "Measures the shear strength tau and the overburden sigma_v at each depth fraction\n"
+        "of the sample, then collapses it (every bond cleared, relaxed to rest) and measures\n"
+        "again (docs/experiments.md section 4). Writes into DIR (default out/<sample folder\n"
+        "name>_shear) summary.json (intact, collapse, collapsed), series.csv (one row per\n"
+        "sample and depth), the frames and images of the intact and the collapsed sample,\n"
+        "experiment.toml, checkpoint.qsc (after every depth) and manifest.json.\n"
+        "\n"
+        "options:\n"
+        "  --depths f1,f2,...   depth fractions in (0, 1) (default 0.2,0.4,0.6,0.8)\n"
+        "  --set KEY=VALUE      shear.band_thickness, start_over_weight, doubling_time,\n"
+        "                       failure_displacement, max_time, collapse_time, dt_max,\n"
+        "                       step_fraction; output.image_width, image_field\n"
+        "  --out DIR, --replace, -q\n"
+        "  --kill-after-step N  testing: kill the process after N depths (the collapse counts)\n",
+        to);
+    return true;
+  }
+  if (command == "view") {
+    std::fputs(
+        "usage: quicksand view RUN_DIR [--out FILE] [--quiet]\n"
+        "\n"
+        "Writes RUN_DIR/view.html (or FILE): one self-contained page that animates the run's\n"
+        "ParaView frames in any browser, offline: the discs, their bonds, the bonds broken\n"
+        "since the first frame (marked red), the intruder, the force chains (a toggle), play\n"
+        "and pause, a time slider and a readout of the time, w/w_T and the bonds broken.\n"
+        "Works on the folder of any run with frames (run, penetrate, pullout, shear).\n",
         to);
     return true;
   }

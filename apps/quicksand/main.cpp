@@ -1,4 +1,4 @@
-// quicksand command line: dispatches to one command per file (run, resume, check).
+// quicksand command line: dispatches to one command per file.
 #include <cstdio>
 #include <exception>
 #include <new>
@@ -15,6 +15,8 @@ int main(int argc, char** argv) {
     return exit_bad_input;
   }
   const std::string command = args.front();
+  const std::string command_list =
+      "run, resume, check, prepare, study, reproduce, penetrate, pullout, shear, view";
   args.erase(args.begin());
   try {
     if (command == "-h" || command == "--help") {
@@ -27,8 +29,7 @@ int main(int argc, char** argv) {
         return exit_ok;
       }
       if (print_command_help(args.front(), stdout)) return exit_ok;
-      print_error("no command '" + args.front() +
-                  "' (expected run, resume, check, prepare, study or reproduce)");
+      print_error("no command '" + args.front() + "' (expected " + command_list + ")");
       return exit_bad_input;
     }
     if (command == "--version" || command == "version") {
@@ -41,8 +42,11 @@ int main(int argc, char** argv) {
     if (command == "prepare") return prepare_command(args);
     if (command == "study") return study_command(args);
     if (command == "reproduce") return reproduce_command(args);
-    print_error("unknown command '" + command +
-                "' (expected run, resume, check, prepare, study, reproduce or --help)");
+    if (command == "penetrate") return penetrate_command(args);
+    if (command == "pullout") return pullout_command(args);
+    if (command == "shear") return shear_command(args);
+    if (command == "view") return view_command(args);
+    print_error("unknown command '" + command + "' (expected " + command_list + " or --help)");
     return exit_bad_input;
   } catch (const std::bad_alloc&) {
     print_error("out of memory");

@@ -160,7 +160,7 @@ int prepare_command(const std::vector<std::string>& arguments) {
   fs::path out;
   try {
     args = parse_args(arguments, "prepare",
-                      {"--set", "--out", "--force", "--quiet", "--seeds", "--jobs"});
+                      {"--set", "--out", "--force", "--replace", "--quiet", "--seeds", "--jobs"});
     if (args.help) {
       print_command_help("prepare", stdout);
       return exit_ok;
@@ -171,7 +171,7 @@ int prepare_command(const std::vector<std::string>& arguments) {
           "[--set KEY=VALUE ...] [--out DIR] [--seeds K]; see quicksand prepare --help)");
     }
     spec = load_prepare_spec(args.positional[0], args.sets);
-    out = args.out ? fs::path(*args.out) : fs::path("runs") / spec.file.stem();
+    out = args.out ? fs::path(*args.out) : fs::path("out") / spec.file.stem();
     claim_output_folder(out, args.force, {"summary.json", "seeds.json"});
   } catch (const qs::io::InputError& e) {
     print_error(e.what());

@@ -95,4 +95,24 @@ void Progress::finish() {
   drawn_ = false;
 }
 
+void StatusLine::update(const std::string& text) {
+  if (mode_ == ProgressMode::quiet) return;
+  const Clock::time_point now = Clock::now();
+  if (mode_ == ProgressMode::terminal) {
+    if (drawn_ && now - last_print_ < std::chrono::milliseconds(100)) return;
+    std::fprintf(stderr, "\r%s\x1b[K", text.c_str());
+    std::fflush(stderr);
+    drawn_ = true;
+  } else {
+    if (now - last_print_ < std::chrono::seconds(30)) return;
+    std::fprintf(stderr, "%s\n", text.c_str());
+  }
+  last_print_ = now;
+}
+
+void StatusLine::finish() {
+  if (mode_ == ProgressMode::terminal && drawn_) std::fputs("\n", stderr);
+  drawn_ = false;
+}
+
 }  // namespace quicksand

@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cstdint>
 #include <cstdio>
+#include <string>
 
 namespace quicksand {
 
@@ -35,6 +36,23 @@ class Progress {
   std::uint64_t window_step_ = 0;
   double recent_rate_ = 0.0;
   int next_decile_ = 1;
+  bool drawn_ = false;
+};
+
+// Progress of a run whose length is not known in advance (an experiment stops at rest, on the
+// floor or at a time cap): on a terminal one live line of the caller's text, redrawn at most ten
+// times a second; in log mode the text as a plain line every 30 s; nothing when quiet.
+class StatusLine {
+ public:
+  explicit StatusLine(ProgressMode mode) : mode_(mode) {}
+  void update(const std::string& text);
+  // Ends the live line.
+  void finish();
+
+ private:
+  using Clock = std::chrono::steady_clock;
+  ProgressMode mode_;
+  Clock::time_point last_print_ = Clock::now();
   bool drawn_ = false;
 };
 

@@ -1,6 +1,7 @@
-// quicksand resume DIR [--quiet]
+// quicksand resume DIR [--quiet]: a scene's run (runner.h) or an experiment's (experiment_run.h).
 #include "args.h"
 #include "commands.h"
+#include "experiment_run.h"
 #include "io/error.h"
 #include "runner.h"
 
@@ -18,6 +19,15 @@ int resume_command(const std::vector<std::string>& arguments) {
     if (args.positional.size() != 1) {
       throw qs::io::InputError(
           "quicksand resume: expected one run folder (usage: quicksand resume DIR)");
+    }
+    if (is_experiment_folder(args.positional[0])) {
+      ExperimentOptions experiment;
+      experiment.progress = detect_progress_mode(args.quiet);
+      experiment.kill_after_step = args.kill_after_step;
+      experiment.command_line = {"quicksand", "resume"};
+      experiment.command_line.insert(experiment.command_line.end(), arguments.begin(),
+                                     arguments.end());
+      return resume_experiment(args.positional[0], experiment);
     }
     setup.emplace(prepare_resume(args.positional[0]));
     if (run_finished(*setup)) {

@@ -14,7 +14,8 @@ int run_command(const std::vector<std::string>& arguments) {
   RunOptions options;
   try {
     const Args args =
-        parse_args(arguments, "run", {"--set", "--out", "--force", "--quiet", "--kill-after-step"});
+        parse_args(arguments, "run",
+                   {"--set", "--out", "--force", "--replace", "--quiet", "--kill-after-step"});
     if (args.help) {
       print_command_help("run", stdout);
       return exit_ok;

@@ -26,38 +26,16 @@ using qs::text::Json;
 
 namespace {
 
-// Set by SIGINT or SIGTERM: the loop finishes the step, checkpoints and exits.
-volatile std::sig_atomic_t interrupt_signal = 0;
-void on_interrupt(int signal) {
-  interrupt_signal = signal;
-}
-
 constexpr const char* checkpoint_name = "checkpoint.qsc";
 constexpr const char* series_name = "series.csv";
 constexpr const char* pvd_name = "series.pvd";
 constexpr const char* manifest_name = "manifest.json";
-
-std::string image_name(std::uint64_t index) {
-  char name[64];
-  std::snprintf(name, sizeof name, "images/image_%06llu.png",
-                static_cast<unsigned long long>(index));
-  return name;
-}
 
 std::size_t dynamic_count(const qs::Model& model) {
   std::size_t n = 0;
   for (const qs::Motion m : model.motion)
     n += m == qs::Motion::dynamic ? 1 : 0;
   return n;
-}
-
-std::string utc_now() {
-  const std::time_t t = std::time(nullptr);
-  std::tm tm{};
-  gmtime_r(&t, &tm);
-  char buffer[32];
-  std::strftime(buffer, sizeof buffer, "%Y-%m-%dT%H:%M:%SZ", &tm);
-  return buffer;
 }
 
 // Everything the run writes, and the totals it keeps, in one place.
@@ -115,18 +93,11 @@ void RunOutputs::write_series_row() {
 }
 
 void RunOutputs::write_frame() {
-  const std::size_t index = setup_.progress.frames.size();
-  qs::text::write_file_atomic(at(qs::io::particles_frame_name(index)),
-                              qs::io::particles_vtp(setup_.world));
-  qs::text::write_file_atomic(at(qs::io::contacts_frame_name(index)),
-                              qs::io::contacts_vtp(setup_.world));
-  const qs::State& state = setup_.world.state();
-  setup_.progress.frames.push_back({state.step, state.time});
-  qs::text::write_file_atomic(at(pvd_name), qs::io::pvd_collection(setup_.progress.frames));
+  qs::io::write_frame(setup_.folder, setup_.world, setup_.progress.frames);
 }
 
 void RunOutputs::write_image() {
-  qs::io::write_png(at(image_name(setup_.progress.images)), setup_.world,
+  qs::io::write_png(at(qs::io::image_file_name(setup_.progress.images)), setup_.world,
                     setup_.scene.output.image_field, setup_.scene.output.image_width,
                     setup_.progress.view);
   ++setup_.progress.images;
@@ -179,14 +150,9 @@ void RunOutputs::start_resumed() {
   }
   // Drop what was written after the checkpoint: it is written again, identically.
   fs::resize_file(at(series_name), p.series_bytes);
-  for (std::size_t i = p.frames.size();; ++i) {
-    const bool a = fs::remove(at(qs::io::particles_frame_name(i)), ec);
-    const bool b = fs::remove(at(qs::io::contacts_frame_name(i)), ec);
-    if (!a && !b) break;
+  qs::io::trim_frames(setup_.folder, p.frames);
+  for (std::uint64_t i = p.images; fs::remove(at(qs::io::image_file_name(i)), ec); ++i) {
   }
-  for (std::uint64_t i = p.images; fs::remove(at(image_name(i)), ec); ++i) {
-  }
-  qs::text::write_file_atomic(at(pvd_name), qs::io::pvd_collection(p.frames));
   write_manifest("running", "");
   open_series("ab");
 }
@@ -210,11 +176,7 @@ void RunOutputs::write_manifest(const std::string& status, const std::string& st
   const qs::io::OutputSpec& o = setup_.scene.output;
   const double steps = static_cast<double>(state.step);
   Json j;
-  j["quicksand"] = {{"version", qs::io::project_version()},
-                    {"git_revision", qs::io::git_revision()},
-                    {"build_type", qs::io::build_type()},
-                    {"compiler", qs::io::compiler()},
-                    {"build_flags", qs::io::build_flags()}};
+  j["quicksand"] = qs::io::build_info_json();
   j["status"] = status;
   j["command"] = options_.command_line;
   j["scene_file"] = setup_.scene.file.string();
@@ -271,6 +233,38 @@ std::string stop_reason(const RunSetup& setup) {
 }
 
 }  // namespace
+
+namespace {
+// Set by SIGINT or SIGTERM: the loop finishes the step, checkpoints and exits.
+volatile std::sig_atomic_t interrupt_signal = 0;
+void on_interrupt(int signal) {
+  interrupt_signal = signal;
+}
+}  // namespace
+
+std::string utc_now() {
+  const std::time_t t = std::time(nullptr);
+  std::tm tm{};
+  gmtime_r(&t, &tm);
+  char buffer[32];
+  std::strftime(buffer, sizeof buffer, "%Y-%m-%dT%H:%M:%SZ", &tm);
+  return buffer;
+}
+
+void catch_interrupts() {
+  interrupt_signal = 0;
+  std::signal(SIGINT, on_interrupt);
+  std::signal(SIGTERM, on_interrupt);
+}
+
+int caught_interrupt() {
+  return static_cast<int>(interrupt_signal);
+}
+
+void kill_self() {
+  std::fflush(nullptr);
+  std::raise(SIGKILL);
+}
 
 RunSetup prepare_run(const fs::path& scene_file, const std::vector<std::string>& overrides,
                      const std::optional<fs::path>& out) {
@@ -337,9 +331,7 @@ int execute_run(RunSetup& setup, const RunOptions& options) {
   const qs::io::StopSpec& stop = setup.scene.stop;
   const double grains = static_cast<double>(std::max<std::size_t>(1, dynamic_count(world.model())));
   Progress progress(options.progress, world.state().step, stop.steps, world.model().def.solver.dt);
-  interrupt_signal = 0;
-  std::signal(SIGINT, on_interrupt);
-  std::signal(SIGTERM, on_interrupt);
+  catch_interrupts();
   while (!run_finished(setup)) {
     world.step();
     const qs::StepStats& stats = world.last_stats();
@@ -355,17 +347,16 @@ int execute_run(RunSetup& setup, const RunOptions& options) {
     progress.update(world.state().step, world.state().time, per_grain);
     if (options.kill_after_step && world.state().step >= *options.kill_after_step) {
       progress.finish();
-      std::fflush(nullptr);
-      std::raise(SIGKILL);
+      kill_self();
     }
-    if (interrupt_signal != 0) {
+    if (caught_interrupt() != 0) {
       progress.finish();
       outputs.write_checkpoint();
       outputs.write_manifest("interrupted", "");
       std::fprintf(stderr,
                    "quicksand: interrupted at step %llu; continue with: quicksand resume %s\n",
                    static_cast<unsigned long long>(world.state().step), setup.folder.c_str());
-      return 128 + static_cast<int>(interrupt_signal);
+      return 128 + caught_interrupt();
     }
   }
   progress.finish();

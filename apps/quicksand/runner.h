@@ -37,6 +37,15 @@ struct RunSetup {
   bool resumed = false;
 };
 
+// What every command that steps a world shares.
+std::string utc_now();  // "2026-01-31T12:00:00Z"
+// From now on SIGINT and SIGTERM only set a flag, which the stepping loop reads after each step
+// (caught_interrupt: the signal, 0 for none) to checkpoint and exit.
+void catch_interrupts();
+int caught_interrupt();
+// Testing (--kill-after-step): the process kills itself with SIGKILL, as an outside kill would.
+void kill_self();
+
 // Fresh run: reads and checks the scene, makes the discs, builds the world. Throws InputError.
 RunSetup prepare_run(const std::filesystem::path& scene_file,
                      const std::vector<std::string>& overrides,

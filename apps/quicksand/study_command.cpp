@@ -162,7 +162,7 @@ int study_command(const std::vector<std::string>& arguments) {
     return exit_bad_input;
   }
   const fs::path out =
-      args.out ? fs::path(*args.out) : fs::path("runs") / fs::path(args.positional[0]).stem();
+      args.out ? fs::path(*args.out) : fs::path("out") / fs::path(args.positional[0]).stem();
   return execute_study(spec, out, args.jobs.value_or(default_jobs()), args.quiet,
                        args.kill_after_tasks.value_or(-1));
 }

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cstdio>
 
+#include "experiment_spec.h"
 #include "io/error.h"
 #include "io/scene.h"
 #include "prepare_spec.h"
@@ -89,21 +90,7 @@ qs::study::StudySpec parse_study_spec(const std::string& text, const std::filesy
   grid.finish();
 
   TableReader pen = top.table("penetration");
-  qs::experiments::PenetrationParams& p = spec.penetration;
-  p.force_includes_weight = pen.boolean("force_includes_weight", p.force_includes_weight);
-  p.intruder.radius_factor =
-      pen.number("intruder_radius_factor", p.intruder.radius_factor, Range::positive());
-  p.intruder.density_factor =
-      pen.number("intruder_density_factor", p.intruder.density_factor, Range::positive());
-  p.rest_speed = pen.number("rest_speed", p.rest_speed, Range::positive());
-  p.rest_time = pen.number("rest_time", p.rest_time, Range::positive());
-  p.max_time = pen.number("max_time", p.max_time, Range::positive());
-  p.record_interval = pen.number("record_interval", p.record_interval, Range::positive());
-  p.fluid_viscosity = pen.number("fluid_viscosity", p.fluid_viscosity, Range::non_negative());
-  p.time_step.dt_max = pen.number("dt_max", p.time_step.dt_max, Range::positive());
-  p.time_step.step_fraction =
-      pen.number("step_fraction", p.time_step.step_fraction, Range::positive());
-  p.tolerance = pen.number("tolerance", p.tolerance, Range::non_negative());
+  read_penetration_keys(pen, spec.penetration);
   pen.finish();
 
   qs::study::ExtrasSpec& x = spec.extras;

@@ -8,6 +8,7 @@
 
 #include "qs/experiments/penetration.h"
 #include "qs/experiments/sample.h"
+#include "text/csv.h"
 
 namespace qs::experiments {
 
@@ -19,6 +20,7 @@ PulloutRun start_pullout(const PenetrationResult& pen, const PulloutParams& p) {
   PulloutRun run;
   run.params = p;
   run.intruder = pen.intruder;
+  run.force_over_cohesion = pen.force_over_cohesion;
   run.drive_force = pen.drive_force;
   run.intruder_weight = pen.intruder_weight;
   run.cohesion_force = pen.cohesion_force;
@@ -109,6 +111,13 @@ PulloutResult run_pullout(const PenetrationResult& pen, const PulloutParams& p) 
   while (!step_pullout(run)) {
   }
   return finish_pullout(std::move(run));
+}
+
+std::string series_csv(const PulloutResult& result) {
+  std::string csv = text::csv_header({"time", "force", "rise"});
+  for (const PulloutSample& s : result.series)
+    csv += text::CsvRow().number(s.time).number(s.force).number(s.rise).line();
+  return csv;
 }
 
 text::Json summary_json(const PulloutResult& r) {

@@ -12,6 +12,7 @@
 
 #include "qs/experiments/prepare.h"
 #include "qs/experiments/sample.h"
+#include "text/csv.h"
 
 namespace qs::experiments {
 namespace {
@@ -126,6 +127,46 @@ CollapseResult collapse_sample(World& world, double max_time) {
   r.settled = res.settled;
   r.surface_after = prep::measure_volume_fraction(world).surface_height;
   return r;
+}
+
+std::string shear_csv_header() {
+  return text::csv_header({"sample", "depth", "depth_fraction", "level", "normal_stress",
+                           "shear_strength", "bonds_across", "driven", "fixed", "failed", "time",
+                           "steps", "bonds_broken"});
+}
+
+std::string shear_csv_row(const std::string& sample, const ShearPoint& p) {
+  return text::CsvRow()
+      .text(sample)
+      .number(p.depth)
+      .number(p.depth_fraction)
+      .number(p.level)
+      .number(p.normal_stress)
+      .number(p.shear_strength)
+      .number(p.bonds_across)
+      .number(p.driven)
+      .number(p.fixed)
+      .number(p.failed ? 1 : 0)
+      .number(p.time)
+      .number(p.steps)
+      .number(p.bonds_broken)
+      .line();
+}
+
+text::Json summary_json(const ShearPoint& p) {
+  return {{"depth_fraction", p.depth_fraction},
+          {"depth", p.depth},
+          {"level", p.level},
+          {"normal_stress", p.normal_stress},
+          {"shear_strength", p.shear_strength},
+          {"failed", p.failed},
+          {"bonds_across", p.bonds_across},
+          {"driven", p.driven},
+          {"fixed", p.fixed},
+          {"bonds_broken", p.bonds_broken},
+          {"time", p.time},
+          {"steps", p.steps},
+          {"seconds", p.seconds}};
 }
 
 }  // namespace qs::experiments

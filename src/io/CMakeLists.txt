@@ -12,9 +12,17 @@ add_library(qs_io
   scene_parse.cpp
   series.cpp
   toml_reader.cpp
+  viewer.cpp
   vtk.cpp
 )
 target_include_directories(qs_io PUBLIC ${PROJECT_SOURCE_DIR}/src)
+# The run viewer's page (viewer.html), embedded as a string.
+file(READ viewer.html QS_VIEWER_TEMPLATE)
+configure_file(viewer_template.h.in ${CMAKE_CURRENT_BINARY_DIR}/generated/io/viewer_template.h
+               @ONLY)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS
+             ${CMAKE_CURRENT_SOURCE_DIR}/viewer.html)
+target_include_directories(qs_io PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(qs_io PUBLIC qs_engine qs_text PRIVATE PkgConfig::CAIRO)
 
 # toml++: Debian ships it compiled (libtomlplusplus.so); the fuzz build compiles it header-only

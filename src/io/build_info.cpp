@@ -34,4 +34,12 @@ const char* build_flags() {
   return QS_BUILD_FLAGS;
 }
 
+text::Json build_info_json() {
+  return {{"version", project_version()},
+          {"git_revision", git_revision()},
+          {"build_type", build_type()},
+          {"compiler", compiler()},
+          {"build_flags", build_flags()}};
+}
+
 }  // namespace qs::io

@@ -52,6 +52,13 @@ std::vector<Vec2> clip_solid(const std::array<double, 4>& view, const WallDef& w
 
 }  // namespace
 
+std::string image_file_name(std::uint64_t index) {
+  char name[64];
+  std::snprintf(name, sizeof name, "images/image_%06llu.png",
+                static_cast<unsigned long long>(index));
+  return name;
+}
+
 std::array<double, 4> automatic_view(const World& world) {
   const Model& model = world.model();
   const State& state = world.state();

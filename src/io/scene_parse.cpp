@@ -458,30 +458,6 @@ void read_output(TableReader r, Scene& scene) {
   r.finish();
 }
 
-// A TOML value as JSON, by the project's JSON rules (text/json.h): an infinite float is null.
-// Dates and times, which scenes do not use, become their TOML text.
-text::Json to_json(const toml::node& node) {
-  if (const toml::table* t = node.as_table()) {
-    text::Json object = text::Json::object();
-    for (const auto& [key, value] : *t)
-      object[std::string(key.str())] = to_json(value);
-    return object;
-  }
-  if (const toml::array* a = node.as_array()) {
-    text::Json array = text::Json::array();
-    for (const toml::node& value : *a)
-      array.push_back(to_json(value));
-    return array;
-  }
-  if (const auto* v = node.as_string()) return v->get();
-  if (const auto* v = node.as_integer()) return v->get();
-  if (const auto* v = node.as_floating_point()) return v->get();
-  if (const auto* v = node.as_boolean()) return v->get();
-  std::ostringstream other;
-  node.visit([&](const auto& value) { other << value; });
-  return other.str();
-}
-
 }  // namespace
 
 std::string read_text_file(const std::filesystem::path& file) {
@@ -559,7 +535,7 @@ Scene parse_scene(std::string_view text, const std::filesystem::path& file,
   std::ostringstream toml_text;
   toml_text << resolved;
   scene.resolved_toml = toml_text.str();
-  scene.resolved_json = text::json_text(to_json(resolved));
+  scene.resolved_json = text::json_text(toml_to_json(resolved));
   return scene;
 }
 

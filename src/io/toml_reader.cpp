@@ -1,8 +1,10 @@
 #include "io/toml_reader.h"
 
 #include <cmath>
+#include <sstream>
 
 #include "io/error.h"
+#include "text/json.h"
 #include "text/numbers.h"
 
 namespace qs::io {
@@ -333,6 +335,28 @@ void TableReader::finish() const {
     throw InputError(message + ": unknown key '" + key_path(name) + "' (" + suggest(name, known_) +
                      ")");
   }
+}
+
+text::Json toml_to_json(const toml::node& node) {
+  if (const toml::table* t = node.as_table()) {
+    text::Json object = text::Json::object();
+    for (const auto& [key, value] : *t)
+      object[std::string(key.str())] = toml_to_json(value);
+    return object;
+  }
+  if (const toml::array* a = node.as_array()) {
+    text::Json array = text::Json::array();
+    for (const toml::node& value : *a)
+      array.push_back(toml_to_json(value));
+    return array;
+  }
+  if (const auto* v = node.as_string()) return v->get();
+  if (const auto* v = node.as_integer()) return v->get();
+  if (const auto* v = node.as_floating_point()) return v->get();
+  if (const auto* v = node.as_boolean()) return v->get();
+  std::ostringstream other;
+  node.visit([&](const auto& value) { other << value; });
+  return other.str();
 }
 
 }  // namespace qs::io

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "qs/vec2.h"
+#include "text/json.h"
 
 namespace qs::io {
 
@@ -24,6 +25,10 @@ struct Override;
 // the --set overrides in order. Throws InputError naming the place.
 toml::table parse_toml_document(std::string_view text, const std::string& name,
                                 std::span<const Override> overrides);
+
+// A TOML value as JSON, by the project's JSON rules (text/json.h): an infinite float is null.
+// Dates and times, which the project's files do not use, become their TOML text.
+text::Json toml_to_json(const toml::node& node);
 
 // "file:line:column" of a node, or the "--set key=value" text for an override.
 std::string describe_source(const toml::source_region& source, const std::string& fallback);

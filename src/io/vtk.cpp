@@ -1,7 +1,10 @@
 #include "io/vtk.h"
 
 #include <cstdio>
+#include <cstdlib>
 
+#include "io/error.h"
+#include "text/files.h"
 #include "text/numbers.h"
 
 namespace qs::io {
@@ -164,6 +167,17 @@ std::string contacts_vtp(const World& world) {
   open_array(out, "Float64", "gap", 1);
   append_values<double>(out, shown.size(), [&](std::size_t i) { return solved[i].gap; });
   close_array(out);
+  open_array(out, "Int64", "a", 1);
+  append_values<std::int64_t>(out, shown.size(),
+                              [&](std::size_t i) { return contacts[shown[i]].a; });
+  close_array(out);
+  open_array(out, "Int64", "b", 1);
+  append_values<std::int64_t>(out, shown.size(), [&](std::size_t i) {
+    const ContactMemory& c = contacts[shown[i]];
+    const auto wall = static_cast<std::int64_t>(c.b & ~ContactMemory::wall_flag);
+    return c.with_wall() ? -1 - wall : static_cast<std::int64_t>(c.b);
+  });
+  close_array(out);
   out += "      </CellData>\n";
   append_points(out, points);
   append_cells(out, "Lines", shown.size(), 2);
@@ -197,6 +211,64 @@ std::string pvd_collection(const std::vector<FrameRecord>& frames) {
   }
   out += "  </Collection>\n</VTKFile>\n";
   return out;
+}
+
+void write_frame(const std::filesystem::path& folder, const World& world,
+                 std::vector<FrameRecord>& frames) {
+  const std::size_t index = frames.size();
+  text::write_file_atomic(folder / particles_frame_name(index), particles_vtp(world));
+  text::write_file_atomic(folder / contacts_frame_name(index), contacts_vtp(world));
+  frames.push_back({world.state().step, world.state().time});
+  text::write_file_atomic(folder / "series.pvd", pvd_collection(frames));
+}
+
+void trim_frames(const std::filesystem::path& folder, const std::vector<FrameRecord>& kept) {
+  std::error_code ec;
+  for (std::size_t i = kept.size();; ++i) {
+    const bool a = std::filesystem::remove(folder / particles_frame_name(i), ec);
+    const bool b = std::filesystem::remove(folder / contacts_frame_name(i), ec);
+    if (!a && !b) break;
+  }
+  text::write_file_atomic(folder / "series.pvd", pvd_collection(kept));
+}
+
+std::map<std::string, std::vector<double>> read_vtp_arrays(std::string_view text,
+                                                           const std::string& name) {
+  if (text.find("<VTKFile type=\"PolyData\"") == std::string_view::npos) {
+    throw InputError(name + ": not a VTK PolyData file");
+  }
+  std::map<std::string, std::vector<double>> arrays;
+  std::size_t at = 0;
+  while ((at = text.find("<DataArray ", at)) != std::string_view::npos) {
+    const std::size_t tag_end = text.find('>', at);
+    const std::size_t key = text.find("Name=\"", at);
+    if (tag_end == std::string_view::npos || key == std::string_view::npos || key > tag_end) {
+      throw InputError(name + ": a DataArray without a name");
+    }
+    const std::size_t key_end = text.find('"', key + 6);
+    const std::string array_name(text.substr(key + 6, key_end - key - 6));
+    const std::size_t end = text.find("</DataArray>", tag_end);
+    if (end == std::string_view::npos)
+      throw InputError(name + ": DataArray '" + array_name + "' is not closed");
+    std::vector<double>& values = arrays[array_name];
+    const std::string body(text.substr(tag_end + 1, end - tag_end - 1));
+    const char* p = body.c_str();
+    while (true) {
+      char* next = nullptr;
+      const double v = std::strtod(p, &next);
+      if (next == p) break;
+      values.push_back(v);
+      p = next;
+    }
+    for (; *p != '\0'; ++p) {
+      if (*p != ' ' && *p != '\n' && *p != '\t' && *p != '\r') {
+        throw InputError(name + ": DataArray '" + array_name +
+                         "' holds a value that is not a number");
+      }
+    }
+    at = end;
+  }
+  return arrays;
 }
 
 }  // namespace qs::io

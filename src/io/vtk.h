@@ -4,7 +4,10 @@
 #pragma once
 
 #include <cstdint>
+#include <filesystem>
+#include <map>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "qs/world.h"
@@ -18,7 +21,8 @@ std::string particles_vtp(const World& world);
 
 // Contacts of the last step that carry a force or a bond, as lines from the centre of disc a
 // along the normal to the centre of b (or the contact point on a wall), with cell data
-// normal_force, tangential_force, rolling_torque, bonded, gap.
+// normal_force, tangential_force, rolling_torque, bonded, gap, and the pair: a (a disc) and b (a
+// disc, or -1 - w for wall w).
 std::string contacts_vtp(const World& world);
 
 struct FrameRecord {
@@ -33,5 +37,18 @@ std::string contacts_frame_name(std::size_t index);
 
 // The series.pvd collection of every frame so far.
 std::string pvd_collection(const std::vector<FrameRecord>& frames);
+
+// Writes frame number frames.size() of `world` into `folder` (both VTP files, atomically), adds
+// it to `frames` and writes series.pvd again. Throws std::runtime_error on I/O failure.
+void write_frame(const std::filesystem::path& folder, const World& world,
+                 std::vector<FrameRecord>& frames);
+// Removes the frame files from number `kept` on (written after a checkpoint) and writes
+// series.pvd for the first `kept`.
+void trim_frames(const std::filesystem::path& folder, const std::vector<FrameRecord>& kept);
+
+// The data arrays of a VTP file this writer wrote, by name ("Points" included), each flattened
+// (components in order). Throws InputError naming `name` when the text is not such a file.
+std::map<std::string, std::vector<double>> read_vtp_arrays(std::string_view text,
+                                                           const std::string& name);
 
 }  // namespace qs::io

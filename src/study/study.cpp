@@ -168,10 +168,7 @@ void pullout_task(const StudySpec& spec, const fs::path& out, std::uint64_t seed
   const experiments::PulloutResult r = experiments::run_pullout(pen, x.pullout_params);
   text::write_json_file(folder / "penetration.json", experiments::summary_json(pen));
   text::write_json_file(folder / "summary.json", experiments::summary_json(r));
-  std::string series = text::csv_header({"time", "force", "rise"});
-  for (const experiments::PulloutSample& s : r.series)
-    series += text::CsvRow().number(s.time).number(s.force).number(s.rise).line();
-  text::write_file_atomic(folder / "series.csv", series);
+  text::write_file_atomic(folder / "series.csv", experiments::series_csv(r));
   text::write_file_atomic(
       folder / "extras.row",
       analysis::format_pullout_row({.sample_seed = seed,

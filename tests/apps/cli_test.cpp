@@ -154,7 +154,7 @@ TEST(Cli, OutputFolderIsNeverMixedWithOtherFiles) {
   ASSERT_EQ(run_quicksand(run + (dir / "run").string(), dir).status, 0);
   r = run_quicksand(run + (dir / "run").string(), dir);
   EXPECT_EQ(r.status, 2);
-  EXPECT_NE(r.err.find("add --force"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("add --replace"), std::string::npos) << r.err;
   EXPECT_EQ(run_quicksand(run + (dir / "run").string() + " --force", dir).status, 0);
 }
 

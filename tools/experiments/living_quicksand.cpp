@@ -162,10 +162,7 @@ int run_pull(const Options& o, const World& sample) {
       r.escaped ? "yes" : "no", r.pull_force_over_drive, r.pull_force_over_weight,
       r.pull_force_over_cohesion, r.bonds_restored, r.bonds_broken, r.relax_displacement, r.time,
       r.steps, r.seconds);
-  std::string csv = text::csv_header({"time", "force", "rise"});
-  for (const PulloutSample& s : r.series)
-    csv += text::CsvRow().number(s.time).number(s.force).number(s.rise).line();
-  text::write_file_atomic(o.str("out") + "/pullout.csv", csv);
+  text::write_file_atomic(o.str("out") + "/pullout.csv", series_csv(r));
   return 0;
 }
 
@@ -179,9 +176,7 @@ int run_shear(const Options& o, const World& sample) {
   const ShearProfile after = measure_shear_profile(collapsed, sp);
   std::printf("collapse: bonds cleared %d, surface %.2f -> %.2f, relaxed %.1f, settled %s\n",
               c.bonds_cleared, c.surface_before, c.surface_after, c.time, c.settled ? "yes" : "no");
-  std::string csv = text::csv_header({"sample", "depth", "depth_fraction", "level", "normal_stress",
-                                      "shear_strength", "bonds_across", "driven", "fixed", "failed",
-                                      "time", "steps", "bonds_broken"});
+  std::string csv = shear_csv_header();
   std::printf(
       "| sample | depth | depth/H | sigma_v | tau | tau/sigma_v | bonds across | failed | "
       "time | s |\n|---|---|---|---|---|---|---|---|---|---|\n");
@@ -192,21 +187,7 @@ int run_shear(const Options& o, const World& sample) {
                   p.depth, p.depth_fraction, p.normal_stress, p.shear_strength,
                   p.normal_stress > 0 ? p.shear_strength / p.normal_stress : 0.0, p.bonds_across,
                   p.failed ? "yes" : "no", p.time, p.seconds);
-      csv += text::CsvRow()
-                 .text(name)
-                 .number(p.depth)
-                 .number(p.depth_fraction)
-                 .number(p.level)
-                 .number(p.normal_stress)
-                 .number(p.shear_strength)
-                 .number(p.bonds_across)
-                 .number(p.driven)
-                 .number(p.fixed)
-                 .number(p.failed ? 1 : 0)
-                 .number(p.time)
-                 .number(p.steps)
-                 .number(p.bonds_broken)
-                 .line();
+      csv += shear_csv_row(name, p);
     }
   }
   text::write_file_atomic(o.str("out") + "/shear_profiles.csv", csv);

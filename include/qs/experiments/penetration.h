@@ -249,6 +249,9 @@ PulloutResult run_pullout(const PenetrationResult& penetration, const PulloutPar
 // The pull-out's summary (docs/experiments.md section 3) as the JSON object of its summary.json.
 text::Json summary_json(const PulloutResult& result);
 
+// The pull-out's series as a CSV table (time, force, rise) by the project's CSV rule.
+std::string series_csv(const PulloutResult& result);
+
 // The pull-out advanced one step of its ramp at a time, as PenetrationRun is for the
 // penetration: start_pullout releases the push, restores cohesion and relaxes (in one go), and
 // each step_pullout is one step of the ramp (eq. E7). run_pullout is start, step until true,
@@ -258,9 +261,10 @@ struct PulloutRun {
   PulloutResult result;  // result.world is the world being stepped
   int intruder = -1;
   // From the penetration.
-  double drive_force = 0.0;      // F_d (force)
-  double intruder_weight = 0.0;  // W_I (force)
-  double cohesion_force = 0.0;   // F_c (force)
+  double force_over_cohesion = 0.0;  // F_d / F_c
+  double drive_force = 0.0;          // F_d (force)
+  double intruder_weight = 0.0;      // W_I (force)
+  double cohesion_force = 0.0;       // F_c (force)
   // Fixed once relaxed.
   double y_rest = 0.0;       // the intruder's height after the relaxation (length)
   double escape = 0.0;       // rise that counts as out (length)

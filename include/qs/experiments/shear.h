@@ -4,10 +4,12 @@
 // (growing with the overburden) after.
 #pragma once
 
+#include <string>
 #include <vector>
 
 #include "qs/experiments/living.h"
 #include "qs/world.h"
+#include "text/json.h"
 
 namespace qs::experiments {
 
@@ -53,6 +55,17 @@ struct ShearProfile {
 ShearPoint measure_shear_at(const World& sample, const ShearParams& params, double depth_fraction,
                             int skip = -1);
 ShearProfile measure_shear_profile(const World& sample, const ShearParams& params, int skip = -1);
+
+// A shear profile as a CSV table by the project's CSV rule: the header, and one row per point
+// of a sample labelled `sample` ("intact", "collapsed"): depth, depth_fraction, level,
+// normal_stress, shear_strength, bonds_across, driven, fixed, failed (1 or 0), time, steps,
+// bonds_broken.
+std::string shear_csv_header();
+std::string shear_csv_row(const std::string& sample, const ShearPoint& point);
+
+// One depth of a shear profile as the JSON object of a summary.json (docs/experiment-runs.md):
+// depth, level, sigma_v, tau, bands, bonds, failure, cost.
+text::Json summary_json(const ShearPoint& point);
 
 // The collapse by perturbation: every bond cleared (no new ones form with tau_bond = inf), then
 // relaxed under gravity until at rest.
