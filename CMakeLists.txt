@@ -9,11 +9,18 @@ if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release)
 endif()
 
-option(QS_WERROR "Treat warnings as errors" ON)
+# Warnings are errors in the developers' and CI's builds (test.sh, .ci/run), not in a user's first
+# build (run.sh), which a newer compiler's new warning must not stop.
+option(QS_WERROR "Treat warnings as errors" OFF)
+option(QS_PYTHON "Build the Python module (pybind11, for Python_EXECUTABLE)" ON)
 option(QS_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(QS_BUILD_TESTS "Build the tests" ON)
 option(QS_BUILD_BENCH "Build the benchmarks" ON)
 option(QS_FUZZ "Build the libFuzzer targets (needs clang++)" OFF)
+
+# The libraries also go into the Python module, a shared object.
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+include(GNUInstallDirs)
 
 # Bit-reproducibility: no contraction of a*b+c into FMA, never fast-math (docs/decisions).
 add_compile_options(-ffp-contract=off -fno-fast-math)
@@ -57,9 +64,13 @@ add_library(qs_engine
   src/engine/bonds.cpp
   src/engine/integrate.cpp
 )
-target_include_directories(qs_engine PUBLIC include)
+target_include_directories(qs_engine PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+                                            $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 find_package(Threads REQUIRED)
 target_link_libraries(qs_engine PUBLIC Threads::Threads)  # the colored solver kernel
+# Installed as libquicksand_engine.a, quicksand::engine to find_package (cmake/install.cmake).
+set_target_properties(qs_engine PROPERTIES OUTPUT_NAME quicksand_engine EXPORT_NAME engine)
+add_library(quicksand::engine ALIAS qs_engine)
 
 add_library(qs_experiments
   src/experiments/deposition.cpp
@@ -84,6 +95,13 @@ add_subdirectory(src/analysis)
 add_subdirectory(src/study)
 add_subdirectory(apps/quicksand)
 add_subdirectory(apps/qs_analyze)
+if(QS_PYTHON)
+  set(Python_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "The Python the module is built for")
+  set(PYBIND11_FINDPYTHON ON)
+  find_package(pybind11 CONFIG REQUIRED)  # Debian: pybind11-dev, python3-dev
+  add_subdirectory(python)
+endif()
+include(cmake/install.cmake)
 
 if(QS_BUILD_TESTS)
   enable_testing()

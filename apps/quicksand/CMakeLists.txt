@@ -3,6 +3,7 @@ add_library(quicksand_app
   args.cpp
   check_command.cpp
   child_process.cpp
+  data_dir.cpp
   experiment_command.cpp
   experiment_run.cpp
   experiment_spec.cpp
@@ -22,8 +23,14 @@ add_library(quicksand_app
 target_include_directories(quicksand_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
                                                 ${CMAKE_CURRENT_BINARY_DIR})
 target_link_libraries(quicksand_app PUBLIC qs_io qs_study qs_analysis)
-# scripts/plot_study.py is found in the source tree the binary was built from.
-target_compile_definitions(quicksand_app PRIVATE QS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# The binary finds scripts/plot_study.py in share/quicksand/ beside itself (data_dir.h): the build
+# folder gets a copy, kept up to date; `cmake --install` puts it under the prefix's share/.
+set(QS_BUILD_DATA_DIR ${PROJECT_BINARY_DIR}/share/quicksand)
+add_custom_command(OUTPUT ${QS_BUILD_DATA_DIR}/plot_study.py
+  COMMAND ${CMAKE_COMMAND} -E copy ${PROJECT_SOURCE_DIR}/scripts/plot_study.py
+          ${QS_BUILD_DATA_DIR}/plot_study.py
+  DEPENDS ${PROJECT_SOURCE_DIR}/scripts/plot_study.py)
+add_custom_target(quicksand_data ALL DEPENDS ${QS_BUILD_DATA_DIR}/plot_study.py)
 
 # The presets of `quicksand reproduce`, embedded from examples/.
 file(READ ${PROJECT_SOURCE_DIR}/examples/study_quick.toml QS_PRESET_QUICK)
@@ -35,5 +42,6 @@ set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS
 
 add_executable(quicksand main.cpp)
 target_link_libraries(quicksand PRIVATE quicksand_app)
+add_dependencies(quicksand quicksand_data)
 # build/quicksand, where run.sh and the README expect it.
 set_target_properties(quicksand PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

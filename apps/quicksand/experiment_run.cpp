@@ -82,13 +82,7 @@ class PenetrationDriver final : public Driver {
   std::string series_csv() const override {
     return ex::series_csv(result_ ? *result_ : run_.result);
   }
-  Json summary() const override {
-    Json j = {{"experiment", "penetration"},
-              {"sample", spec_.source.string()},
-              {"intruder_x", spec_.penetration.intruder.x_fraction}};
-    j.update(ex::summary_json(*result_));
-    return j;
-  }
+  Json summary() const override { return penetration_run_summary(spec_, *result_); }
   std::string result() const override {
     const ex::PenetrationResult& r = *result_;
     return format(
@@ -132,11 +126,7 @@ class PulloutDriver final : public Driver {
     return ex::series_csv(result_ ? *result_ : run_.result);
   }
   Json summary() const override {
-    Json j = {{"experiment", "pullout"},
-              {"penetration_run", spec_.source.string()},
-              {"force_over_cohesion", run_force_over_cohesion_}};
-    j.update(ex::summary_json(*result_));
-    return j;
+    return pullout_run_summary(spec_, *result_, run_force_over_cohesion_);
   }
   std::string result() const override {
     const ex::PulloutResult& r = *result_;
@@ -450,6 +440,23 @@ bool manifest_complete(const fs::path& folder) {
 }
 
 }  // namespace
+
+Json penetration_run_summary(const ExperimentSpec& spec, const ex::PenetrationResult& result) {
+  Json j = {{"experiment", "penetration"},
+            {"sample", spec.source.string()},
+            {"intruder_x", spec.penetration.intruder.x_fraction}};
+  j.update(ex::summary_json(result));
+  return j;
+}
+
+Json pullout_run_summary(const ExperimentSpec& spec, const ex::PulloutResult& result,
+                         double force_over_cohesion) {
+  Json j = {{"experiment", "pullout"},
+            {"penetration_run", spec.source.string()},
+            {"force_over_cohesion", force_over_cohesion}};
+  j.update(ex::summary_json(result));
+  return j;
+}
 
 qs::World load_sample(const fs::path& folder) {
   std::error_code ec;

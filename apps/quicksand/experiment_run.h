@@ -35,6 +35,14 @@ qs::World load_sample(const std::filesystem::path& folder);
 // Throws InputError when the folder holds no complete penetration.
 qs::experiments::PenetrationResult load_penetration(const std::filesystem::path& folder);
 
+// The summary.json of a run: the experiment, its source, and the experiment's summary
+// (experiments::summary_json, include/qs/experiments/penetration.h).
+qs::text::Json penetration_run_summary(const ExperimentSpec& spec,
+                                       const qs::experiments::PenetrationResult& result);
+qs::text::Json pullout_run_summary(const ExperimentSpec& spec,
+                                   const qs::experiments::PulloutResult& result,
+                                   double force_over_cohesion);
+
 // Everything an experiment needs, read and checked before anything is written.
 struct ExperimentSetup {
   ExperimentSpec spec;

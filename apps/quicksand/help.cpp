@@ -2,6 +2,7 @@
 #include <cstdio>
 
 #include "commands.h"
+#include "data_dir.h"
 #include "io/build_info.h"
 
 namespace quicksand {
@@ -230,9 +231,11 @@ bool print_command_help(const std::string& command, std::FILE* to) {
 }
 
 void print_version() {
-  std::printf("quicksand %s (git %s)\nbuild: %s, %s\nflags: %s\n", qs::io::project_version(),
-              qs::io::git_revision(), qs::io::build_type(), qs::io::compiler(),
-              qs::io::build_flags());
+  const std::filesystem::path data = data_folder();
+  std::printf("quicksand %s (git %s)\nbuild: %s, %s\nflags: %s\ndata: %s\n",
+              qs::io::project_version(), qs::io::git_revision(), qs::io::build_type(),
+              qs::io::compiler(), qs::io::build_flags(),
+              data.empty() ? "(none found beside the binary)" : data.c_str());
 }
 
 void print_error(const std::string& message) {

@@ -154,6 +154,11 @@ qs::text::Json seeds_json(const std::vector<SeedResult>& results) {
 
 }  // namespace
 
+qs::text::Json prepare_sample_folder(const PrepareSpec& spec, std::uint64_t seed,
+                                     const fs::path& folder) {
+  return summary_json(spec, prepare_one(spec, seed, folder));
+}
+
 int prepare_command(const std::vector<std::string>& arguments) {
   PrepareSpec spec;
   Args args;

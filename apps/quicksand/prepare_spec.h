@@ -8,6 +8,7 @@
 
 #include "io/toml_reader.h"
 #include "qs/experiments/prepare.h"
+#include "text/json.h"
 
 namespace quicksand {
 
@@ -28,6 +29,11 @@ void read_removal_table(qs::io::TableReader& top, qs::prep::PrepareParams& param
 // Parses TOML text with --set overrides (throws qs::io::InputError).
 toml::table parse_document(const std::string& text, const std::filesystem::path& file,
                            const std::vector<std::string>& overrides);
+
+// Prepares seed `seed` of `spec` into `folder` as quicksand prepare does (sample.qsc, summary.json,
+// fig1a.png, fig1b.png) and returns the summary. Throws std::runtime_error on output errors.
+qs::text::Json prepare_sample_folder(const PrepareSpec& spec, std::uint64_t seed,
+                                     const std::filesystem::path& folder);
 
 // The same from text (for tests).
 PrepareSpec parse_prepare_spec(const std::string& text, const std::filesystem::path& file,

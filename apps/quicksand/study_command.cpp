@@ -13,6 +13,7 @@
 #include "args.h"
 #include "child_process.h"
 #include "commands.h"
+#include "data_dir.h"
 #include "io/error.h"
 #include "progress.h"
 #include "study_presets.h"
@@ -92,7 +93,13 @@ int write_study_report(const fs::path& out, const qs::study::StudySpec& spec, in
   }
   // Figures and index.html: matplotlib from Debian, by /usr/bin/python3 (docs/decisions/0007).
   // The arguments go to the child as they are (no shell), so any folder name is safe.
-  const fs::path script = fs::path(QS_SOURCE_DIR) / "scripts" / "plot_study.py";
+  fs::path script;
+  try {
+    script = data_file("plot_study.py");
+  } catch (const std::runtime_error& e) {
+    print_error(std::string("the figures could not be drawn: ") + e.what());
+    return exit_failure;
+  }
   const ChildResult plot = run_child({"/usr/bin/python3", script.string(), report.string()}, quiet);
   if (plot.exit_status != 0) {
     print_error("the figures could not be drawn: " + plot.error);
