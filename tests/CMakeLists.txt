@@ -36,3 +36,20 @@ add_subdirectory(io)
 add_subdirectory(analysis)
 add_subdirectory(study)
 add_subdirectory(apps)
+
+# The Python module (docs/python.md) by Debian's pytest, with this build's module on the path.
+if(QS_PYTHON)
+  add_test(NAME python_module
+    COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python)
+  set_tests_properties(python_module PROPERTIES TIMEOUT 300 ENVIRONMENT
+    "PYTHONPATH=${PROJECT_BINARY_DIR}/python;PYTHONDONTWRITEBYTECODE=1;QS_SOURCE_DIR=${PROJECT_SOURCE_DIR};QS_BINARY=$<TARGET_FILE:quicksand>")
+endif()
+
+# cmake --install into a temporary prefix, and a project outside quicksand built against it
+# (docs/install.md). Not for instrumented builds, whose libraries need the sanitizers' runtime.
+if(NOT QS_SANITIZE AND NOT QS_FUZZ)
+  add_test(NAME install_and_consume
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install/install_test.sh ${PROJECT_BINARY_DIR}
+            ${PROJECT_SOURCE_DIR})
+  set_tests_properties(install_and_consume PROPERTIES TIMEOUT 300)
+endif()

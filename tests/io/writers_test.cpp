@@ -1,11 +1,16 @@
-// Writers: VTP/PVD are well-formed XML with the right counts, CSV rows match the header, PNG is
-// a PNG of the requested size.
+// Writers: VTP/PVD are well-formed XML with the right counts and the state's own values, CSV rows
+// match the header, a PNG is a PNG of the requested size and shows the discs.
 #include <gtest/gtest.h>
 
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 
+#include <cairo.h>
+
+#include <cmath>
+
+#include "io/error.h"
 #include "io/image.h"
 #include "io/series.h"
 #include "io/vtk.h"
@@ -90,6 +95,55 @@ TEST(Vtp, ContactNetworkHasALinePerForceCarryingContact) {
   EXPECT_GT(count_bonds(world.state()), 0u);
 }
 
+// The numbers read back from a frame are the state's, bit for bit (text/numbers.h writes the
+// shortest form that reads back to the same double).
+TEST(Vtp, ValuesAreTheDiscsAndContactsOfTheState) {
+  const Scene scene = test::make_scene();
+  const World world = test::make_world(scene, 150);
+  const Model& model = world.model();
+  const State& state = world.state();
+  const auto p = read_vtp_arrays(particles_vtp(world), "particles");
+  const std::size_t n = model.disc_count();
+  ASSERT_EQ(p.at("radius").size(), n);
+  for (std::size_t i = 0; i < n; ++i) {
+    EXPECT_EQ(p.at("radius")[i], model.radius[i]) << i;
+    EXPECT_EQ(p.at("Points")[3 * i], state.position[i].x) << i;
+    EXPECT_EQ(p.at("Points")[3 * i + 1], state.position[i].y) << i;
+    EXPECT_EQ(p.at("Points")[3 * i + 2], 0.0) << i;
+    EXPECT_EQ(p.at("velocity")[3 * i + 1], state.velocity[i].y) << i;
+    EXPECT_EQ(p.at("angular_velocity")[i], state.angular_velocity[i]) << i;
+    EXPECT_EQ(p.at("id")[i], static_cast<double>(i));
+  }
+  const auto c = read_vtp_arrays(contacts_vtp(world), "contacts");
+  const std::size_t lines = c.at("a").size();
+  ASSERT_GT(lines, 20u);
+  std::size_t k = 0, bonded = 0;
+  for (std::size_t row = 0; row < world.solved_contact_count(); ++row) {
+    const ContactMemory& m = state.contacts[row];
+    if (m.normal_force == 0.0 && m.tangential_force == 0.0 && !m.bonded) continue;
+    ASSERT_LT(k, lines);
+    EXPECT_EQ(c.at("a")[k], static_cast<double>(m.a));
+    const double b = m.with_wall() ? -1.0 - static_cast<double>(m.b & ~ContactMemory::wall_flag)
+                                   : static_cast<double>(m.b);
+    EXPECT_EQ(c.at("b")[k], b);
+    EXPECT_EQ(c.at("normal_force")[k], m.normal_force);
+    EXPECT_EQ(c.at("tangential_force")[k], m.tangential_force);
+    EXPECT_EQ(c.at("bonded")[k], static_cast<double>(m.bonded));
+    // The line starts at the centre of disc a.
+    EXPECT_EQ(c.at("Points")[6 * k], state.position[m.a].x);
+    EXPECT_EQ(c.at("Points")[6 * k + 1], state.position[m.a].y);
+    bonded += m.bonded;
+    ++k;
+  }
+  EXPECT_EQ(k, lines);
+  EXPECT_GT(bonded, 0u);
+  EXPECT_THROW(read_vtp_arrays("<VTKFile type=\"PolyData\"><DataArray Name=\"x\">1 2 oops"
+                               "</DataArray></VTKFile>",
+                               "bad.vtp"),
+               InputError);
+  EXPECT_THROW(read_vtp_arrays("not xml", "bad.vtp"), InputError);
+}
+
 TEST(Pvd, ListsEachFrameAsTwoParts) {
   const std::string xml = pvd_collection({{0, 0.0}, {10, 0.1}, {20, 0.2}});
   ASSERT_EQ(xml_problem(xml), "");
@@ -126,6 +180,50 @@ TEST(Png, WritesAPngOfTheRequestedWidth) {
     const unsigned width = (head[16] << 24u) | (head[17] << 16u) | (head[18] << 8u) | head[19];
     EXPECT_EQ(width, 320u);
   }
+  std::filesystem::remove(path);
+}
+
+// A picture shows the discs: the pixel at each disc's centre has the disc's colour (plain: sand,
+// 222 189 133 of 255), and a good part of the picture is not the white background.
+TEST(Png, ShowsTheDiscsWhereTheyAre) {
+  const Scene scene = test::make_scene();
+  const World world = test::make_world(scene, 50);
+  const auto path = std::filesystem::path(testing::TempDir()) / "qs_writers_plain.png";
+  const std::array<double, 4> view = automatic_view(world);
+  const int width = 400;
+  write_png(path, world, ImageField::plain, width, view);
+  cairo_surface_t* image = cairo_image_surface_create_from_png(path.c_str());
+  ASSERT_EQ(cairo_surface_status(image), CAIRO_STATUS_SUCCESS);
+  const int w = cairo_image_surface_get_width(image);
+  const int h = cairo_image_surface_get_height(image);
+  const int stride = cairo_image_surface_get_stride(image);
+  const unsigned char* data = cairo_image_surface_get_data(image);
+  ASSERT_EQ(w, width);
+  auto pixel = [&](int x, int y) {
+    const unsigned char* p = data + static_cast<std::ptrdiff_t>(y) * stride + 4 * x;
+    return std::array<int, 3>{p[2], p[1], p[0]};  // cairo's ARGB32 is BGRA in memory
+  };
+  long drawn = 0;
+  for (int y = 0; y < h; ++y) {
+    for (int x = 0; x < w; ++x)
+      drawn += pixel(x, y) != std::array<int, 3>{255, 255, 255} ? 1 : 0;
+  }
+  EXPECT_GT(static_cast<double>(drawn) / (w * h), 0.2);
+  const double scale = width / (view[2] - view[0]);
+  for (std::size_t i = 0; i < world.model().disc_count(); ++i) {
+    // Off the centre by a quarter radius across the radius line that shows rotation.
+    const double r = world.model().radius[i];
+    const double a = world.state().angle[i] + 1.5707963267948966;
+    const int x =
+        static_cast<int>((world.state().position[i].x + 0.25 * r * std::cos(a) - view[0]) * scale);
+    const int y = static_cast<int>(
+        h - (world.state().position[i].y + 0.25 * r * std::sin(a) - view[1]) * scale);
+    const std::array<int, 3> c = pixel(x, y);
+    EXPECT_NEAR(c[0], 222, 2) << "disc " << i;
+    EXPECT_NEAR(c[1], 189, 2) << "disc " << i;
+    EXPECT_NEAR(c[2], 133, 2) << "disc " << i;
+  }
+  cairo_surface_destroy(image);
   std::filesystem::remove(path);
 }
 
