@@ -1,17 +1,33 @@
 #!/usr/bin/env bash
-# Installs the Debian 12 packages that quicksand's build, tests and tools need. Idempotent: it asks
-# apt only for what is missing, so a second run costs a dpkg query and nothing else.
+# Installs the Debian 12 packages quicksand needs. Idempotent: it asks apt only for what is
+# missing, so a second run costs a dpkg query and nothing else.
+#   scripts/install-deps.sh         what a user's build and run need (run.sh)
+#   scripts/install-deps.sh --dev   that, and what the tests, formatting, sanitizers, fuzzing and
+#                                   the MPI check of CI need (test.sh, .ci/run)
 set -euo pipefail
 
-packages=(
+user_packages=(
   build-essential cmake ninja-build pkg-config git
-  libgtest-dev libgmock-dev libbenchmark-dev
-  clang libclang-rt-14-dev clang-format
   libtomlplusplus-dev libcairo2-dev
   nlohmann-json3-dev                # the one JSON writer, header-only (decision 0009)
   python3-matplotlib python3-numpy  # the study's figures, run by /usr/bin/python3 (decision 0007)
+  pybind11-dev python3-pybind11 python3-dev  # the Python module (docs/python.md)
+)
+dev_packages=(
+  libgtest-dev                      # the C++ tests
+  python3-pytest                    # the Python module's tests
+  chromium                          # the viewer's test in a real browser (docs/viewer.md)
+  clang-format                      # the formatting check
+  clang libclang-rt-14-dev          # libFuzzer and the sanitizers' runtime
   libopenmpi-dev openmpi-bin        # the optional MPI study runner (-DQS_MPI=ON), tested in CI
 )
+
+packages=("${user_packages[@]}")
+case "${1:-}" in
+  --dev) packages+=("${dev_packages[@]}") ;;
+  "") ;;
+  *) echo "usage: scripts/install-deps.sh [--dev]" >&2; exit 2 ;;
+esac
 
 missing=()
 for p in "${packages[@]}"; do

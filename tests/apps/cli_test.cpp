@@ -126,9 +126,6 @@ TEST(Examples, CohesiveBoxFill) {
   run_example("cohesive_box_fill.toml", "--set stop.time=0.5");
 }
 TEST(Examples, Settle2dJitterImport) {
-  if (!fs::exists(fs::path(QS_SOURCE_DIR) / "../shared/bench/settle2d_jitter_1000.txt")) {
-    GTEST_SKIP() << "no ../shared/bench";
-  }
   run_example("settle2d_jitter_1000.toml", "--set stop.steps=20 --set output.frame_interval=0.1");
 }
 

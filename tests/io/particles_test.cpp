@@ -101,10 +101,9 @@ TEST(ParticleFile, UnreadableFileNamesTheSceneKeyAndTheReason) {
   EXPECT_NE(e.find("No such file or directory"), std::string::npos) << e;
 }
 
-TEST(ParticleFile, ImportsTheSharedBenchFile) {
+TEST(ParticleFile, ImportsTheBenchmarkSceneFile) {
   const std::filesystem::path bench =
-      std::filesystem::path(QS_SOURCE_DIR) / "../shared/bench/settle2d_jitter_1000.txt";
-  if (!std::filesystem::exists(bench)) GTEST_SKIP() << "no " << bench;
+      std::filesystem::path(QS_SOURCE_DIR) / "examples/data/settle2d_jitter_1000.txt";
   const Scene s = scene_of("[[particles]]\nkind='file'\npath='" + bench.string() + "'",
                            "[[walls]]\nkind='half_plane'\npoint=[0,0]\nnormal=[0,1]\n");
   const World w = build_world(s, make_discs(s));
