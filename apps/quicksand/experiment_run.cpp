@@ -180,11 +180,12 @@ class ExperimentFolder {
   void after_step(const qs::World& world, bool recorded, bool last) {
     const double t = world.state().time;
     const ExperimentOutput& o = spec_.output;
-    if (due(o.frame_interval, progress.next_frame, t, recorded, last,
-            progress.frames.empty() ? -1.0 : progress.frames.back().time)) {
+    if (qs::io::output_due(o.frame_interval, progress.next_frame, t, recorded, last,
+                           progress.frames.empty() ? -1.0 : progress.frames.back().time)) {
       qs::io::write_frame(folder_, world, progress.frames);
     }
-    if (due(o.image_interval, progress.next_image, t, recorded, last, last_image_time_)) {
+    if (qs::io::output_due(o.image_interval, progress.next_image, t, recorded, last,
+                           last_image_time_)) {
       write_image(world);
     }
   }
@@ -251,16 +252,6 @@ class ExperimentFolder {
  private:
   using Clock = std::chrono::steady_clock;
   fs::path at(const std::string& name) const { return folder_ / name; }
-
-  // An output with interval `every` (0: off), next due at `next`, last written at `written`.
-  static bool due(double every, double& next, double t, bool recorded, bool last, double written) {
-    if (every <= 0.0) return false;
-    const bool now = (recorded && t >= next) || (last && written < t);
-    if (!now) return false;
-    while (next <= t)
-      next += every;
-    return true;
-  }
 
   fs::path folder_;
   const ExperimentSpec& spec_;

@@ -222,6 +222,14 @@ void write_frame(const std::filesystem::path& folder, const World& world,
   text::write_file_atomic(folder / "series.pvd", pvd_collection(frames));
 }
 
+bool output_due(double interval, double& next, double t, bool offered, bool last, double written) {
+  if (interval <= 0.0) return false;
+  if (!((offered && t >= next) || (last && written < t))) return false;
+  while (next <= t)
+    next += interval;
+  return true;
+}
+
 void trim_frames(const std::filesystem::path& folder, const std::vector<FrameRecord>& kept) {
   std::error_code ec;
   for (std::size_t i = kept.size();; ++i) {

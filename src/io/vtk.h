@@ -42,6 +42,11 @@ std::string pvd_collection(const std::vector<FrameRecord>& frames);
 // it to `frames` and writes series.pvd again. Throws std::runtime_error on I/O failure.
 void write_frame(const std::filesystem::path& folder, const World& world,
                  std::vector<FrameRecord>& frames);
+// Whether an output written every `interval` of simulated time (0: never) is due at time t: at a
+// moment the caller offers (`offered`: a new series sample) once t has reached `next`, or at the
+// `last` step when the last one (at time `written`; -1 for none) is older. When due, `next`
+// moves past t.
+bool output_due(double interval, double& next, double t, bool offered, bool last, double written);
 // Removes the frame files from number `kept` on (written after a checkpoint) and writes
 // series.pvd for the first `kept`.
 void trim_frames(const std::filesystem::path& folder, const std::vector<FrameRecord>& kept);
