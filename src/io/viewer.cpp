@@ -189,12 +189,17 @@ ViewerRun read_viewer_run(const fs::path& folder) {
     // A run without a readable manifest shows no intruder.
   }
   if (fs::exists(folder / "checkpoint.qsc", ec)) {
-    const Checkpoint checkpoint = read_checkpoint(folder / "checkpoint.qsc");
-    for (const WallDef& w : checkpoint.model.walls) {
-      if (w.shape == WallShape::half_plane && w.normal.y > 0.9) run.floors.push_back(w.point.y);
-    }
+    run.floors = floor_heights(read_checkpoint(folder / "checkpoint.qsc").model.walls);
   }
   return run;
+}
+
+std::vector<double> floor_heights(const std::vector<WallDef>& walls) {
+  std::vector<double> floors;
+  for (const WallDef& w : walls) {
+    if (w.shape == WallShape::half_plane && w.normal.y > 0.9) floors.push_back(w.point.y);
+  }
+  return floors;
 }
 
 std::string viewer_html(const ViewerRun& run) {

@@ -9,6 +9,8 @@
 #include <string>
 #include <vector>
 
+#include "qs/types.h"
+
 namespace qs::io {
 
 // One frame as the page draws it.
@@ -35,6 +37,10 @@ struct ViewerRun {
 // floors from checkpoint.qsc and w / w_T from series.csv when they are there. Throws InputError
 // naming the folder or file when the frames cannot be read.
 ViewerRun read_viewer_run(const std::filesystem::path& folder);
+
+// The heights of the floors among `walls` (half planes whose normal points up), as the page
+// draws them.
+std::vector<double> floor_heights(const std::vector<WallDef>& walls);
 
 // The page.
 std::string viewer_html(const ViewerRun& run);
