@@ -806,6 +806,21 @@ def write_index(rep):
                 '<figure><img alt="%s" src="%s"><figcaption>%s</figcaption></figure>'
                 % (html.escape(name), embed_png(os.path.join(rep.folder, name)), html.escape(name))
             )
+    views = sorted(n for n in os.listdir(rep.folder) if n.startswith("view_") and n.endswith(".html"))
+    if views:
+        parts.append("<h2>One penetration per density</h2>")
+        parts.append("<p>The run at the largest force of the first seed, animated: bonds, the bonds "
+                     "broken since the first frame (red), the intruder (blue), force chains on request; "
+                     "play, pause, or drag the slider (docs/viewer.md).</p>")
+        for name in views:
+            with open(os.path.join(rep.folder, name)) as f:
+                page = f.read()
+            label = name[len("view_"):-len(".html")]
+            parts.append(
+                '<figure><iframe title="density %s" srcdoc="%s" style="width:100%%;height:900px;border:0">'
+                '</iframe><figcaption>density %s (<a href="%s">open alone</a>)</figcaption></figure>'
+                % (html.escape(label), html.escape(page, quote=True), html.escape(label), html.escape(name))
+            )
     parts.append("<h2>Parameters</h2>")
     params_path = os.path.join(rep.folder, "parameters.json")
     if os.path.exists(params_path):

@@ -91,6 +91,12 @@ int write_study_report(const fs::path& out, const qs::study::StudySpec& spec, in
     std::error_code ec;
     fs::copy_file(first / name, report / name, fs::copy_options::overwrite_existing, ec);
   }
+  // One penetration per density, animated: the page of its viewed run, which index.html embeds.
+  for (const qs::study::DensitySpec& d : spec.densities) {
+    std::error_code ec;
+    fs::copy_file(qs::study::viewed_run_folder(spec, out, d) / "view.html",
+                  report / ("view_" + d.label + ".html"), fs::copy_options::overwrite_existing, ec);
+  }
   // Figures and index.html: matplotlib from Debian, by /usr/bin/python3 (docs/decisions/0007).
   // The arguments go to the child as they are (no shell), so any folder name is safe.
   fs::path script;

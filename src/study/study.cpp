@@ -6,6 +6,8 @@
 #include "analysis/runs_table.h"
 #include "io/checkpoint.h"
 #include "io/image.h"
+#include "io/viewer.h"
+#include "io/vtk.h"
 #include "qs/diagnostics.h"
 #include "text/csv.h"
 #include "text/files.h"
@@ -107,6 +109,39 @@ text::Json run_summary(const experiments::PenetrationResult& r, const DensitySpe
   return j;
 }
 
+// The run of a density that the report shows animated: the first seed's at the first intruder
+// position and the largest force (the deepest penetration).
+bool is_viewed_run(const StudySpec& spec, std::uint64_t seed, std::size_t xi, std::size_t fi) {
+  const auto largest = std::max_element(spec.forces.begin(), spec.forces.end());
+  return seed == spec.prepare.deposition.seed && xi == 0 &&
+         fi == static_cast<std::size_t>(largest - spec.forces.begin());
+}
+
+// Simulated time between two frames of a viewed run (the experiment commands' default).
+constexpr double viewer_frame_interval = 0.25;
+
+// The penetration, with frames in `folder` every viewer_frame_interval (at a series sample) and
+// at the end when `frames`; the same steps as run_penetration, so the same result.
+experiments::PenetrationResult penetrate(const World& sample,
+                                         const experiments::PenetrationParams& params,
+                                         const fs::path& folder, bool frames) {
+  experiments::PenetrationRun run = experiments::start_penetration(sample, params);
+  std::vector<io::FrameRecord> written;
+  double next = run.result.world.state().time;
+  if (frames) fs::create_directories(folder / "frames");
+  while (!run.ended) {
+    const std::size_t samples = run.result.series.size();
+    experiments::step_penetration(run);
+    const World& world = run.result.world;
+    if (frames && io::output_due(viewer_frame_interval, next, world.state().time,
+                                 run.result.series.size() > samples, run.ended,
+                                 written.empty() ? -1.0 : written.back().time)) {
+      io::write_frame(folder, world, written);
+    }
+  }
+  return experiments::finish_penetration(std::move(run));
+}
+
 void penetration_task(const StudySpec& spec, const fs::path& out, const DensitySpec& d,
                       std::uint64_t seed, std::size_t xi, std::size_t fi, const fs::path& folder) {
   World sample = read_world(density_folder(out, seed, d) / "sample.qsc");
@@ -119,9 +154,18 @@ void penetration_task(const StudySpec& spec, const fs::path& out, const DensityS
   experiments::PenetrationParams pp = spec.penetration;
   pp.force_over_cohesion = spec.forces[fi];
   pp.intruder.x_fraction = spec.intruder_x[xi];
-  const experiments::PenetrationResult r = experiments::run_penetration(sample, pp);
+  const bool viewed = is_viewed_run(spec, seed, xi, fi);
+  const experiments::PenetrationResult r = penetrate(sample, pp, folder, viewed);
 
   text::write_file_atomic(folder / "series.csv", experiments::series_csv(r));
+  if (viewed) {
+    io::ViewerRun view = io::read_viewer_run(folder);
+    view.title = "density " + d.label + ", seed " + std::to_string(seed) +
+                 ", F_d/F_c = " + text::format_number(r.force_over_cohesion);
+    view.intruder = r.intruder;
+    view.floors = io::floor_heights(r.world.model().walls);
+    text::write_file_atomic(folder / "view.html", io::viewer_html(view));
+  }
   io::write_png(folder / "final.png", r.world, io::ImageField::bonds, 700,
                 io::automatic_view(r.world));
   text::write_json_file(folder / "summary.json", run_summary(r, d, seed, spec.intruder_x[xi]));
@@ -247,6 +291,11 @@ void drag_task(const StudySpec& spec, const fs::path& out, std::uint64_t seed,
 
 fs::path extras_folder(const fs::path& out, std::uint64_t seed, const std::string& experiment) {
   return out / "extras" / ("seed_" + std::to_string(seed)) / experiment;
+}
+
+fs::path viewed_run_folder(const StudySpec& spec, const fs::path& out, const DensitySpec& d) {
+  const double largest = *std::max_element(spec.forces.begin(), spec.forces.end());
+  return run_folder(out, d, spec.prepare.deposition.seed, 0, largest);
 }
 
 fs::path sample_folder(const fs::path& out, std::uint64_t seed) {

@@ -84,5 +84,9 @@ std::filesystem::path run_folder(const std::filesystem::path& out, const Density
                                  std::uint64_t seed, std::size_t x_index, double force);
 std::filesystem::path extras_folder(const std::filesystem::path& out, std::uint64_t seed,
                                     const std::string& experiment);
+// The run of `density` that the report shows animated (its folder holds frames/ and view.html):
+// the first seed's at the first intruder position and the largest force.
+std::filesystem::path viewed_run_folder(const StudySpec& spec, const std::filesystem::path& out,
+                                        const DensitySpec& density);
 
 }  // namespace qs::study
