@@ -128,8 +128,10 @@ def test_penetrate_in_memory_equals_the_run_folder_and_the_command(sample, tmp_p
     assert a["volume_fraction"] == prepared["volume_fraction"]
     assert a["drive_force"] == 3.0 * prepared["cohesive_force"]
     series = memory["series"]
-    assert list(series) == ["time", "y", "vy", "depth_weight_fraction", "bonds_broken", "dt",
-                            "sweeps"]
+    # series.csv's columns (experiments::series_csv), the energy budget so far among them.
+    assert list(series)[:7] == ["time", "y", "vy", "depth_weight_fraction", "bonds_broken", "dt",
+                                "sweeps"]
+    assert series["energy_drive"][-1] == a["energy"]["drive"]
     for key in series:
         assert np.array_equal(series[key], run["series"][key]), key
     assert series["depth_weight_fraction"][-1] == a["depth_weight_fraction"]
