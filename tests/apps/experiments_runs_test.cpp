@@ -89,6 +89,14 @@ TEST(Penetrate, WritesARunFolderWhoseValuesAgree) {
   EXPECT_EQ(column(series, last, "bonds_broken"), static_cast<double>(broken));
   EXPECT_EQ(column(series, last, "time") - column(series, 1, "time"), s.at("time").get<double>());
   EXPECT_GE(s.at("time").get<double>(), 0.5);
+  // The energy budget (docs/experiments.md eqs. E11-E12) came through the command's steps: it
+  // closes to round-off, as run_penetration's does (tests/experiments/penetration_test.cpp), and
+  // series.csv's last row holds the summary's.
+  const Json& e = s.at("energy");
+  const double input = e.at("drive").get<double>() + e.at("grain_gravity").get<double>();
+  EXPECT_GT(e.at("drive").get<double>(), 0.0);  // the intruder moved down under F_d
+  EXPECT_LT(std::abs(e.at("residual").get<double>()), 1e-9 * input);
+  EXPECT_EQ(column(series, last, "energy_drive"), e.at("drive").get<double>());
   const double w = s.at("depth_weight_fraction").get<double>();
   EXPECT_GE(w, 0.0);
   EXPECT_LE(w, 1.0);
@@ -119,7 +127,9 @@ TEST(Penetrate, WritesARunFolderWhoseValuesAgree) {
 TEST(Penetrate, KilledAndResumedEqualsTheUninterruptedRun) {
   const fs::path dir = scratch("penetrate_resume");
   const fs::path sample = make_sample(dir);
-  const std::string push = "penetrate " + sample.string() + short_push + " -q --out ";
+  // With a solver tolerance of the run's own, which the resumed run must keep too.
+  const std::string push =
+      "penetrate " + sample.string() + short_push + " --set penetration.tolerance=3e-5 -q --out ";
   ASSERT_EQ(run_quicksand(push + (dir / "full").string(), dir).status, 0);
   const Result killed =
       run_quicksand(push + (dir / "cut").string() + " --kill-after-step 700", dir);
