@@ -123,6 +123,14 @@ TEST(Reproduce, ATinyPresetFromNothingToTheReport) {
   EXPECT_EQ(run.at("force_over_cohesion").get<double>(), 3.0);
   EXPECT_EQ(run.at("density_label"), "max");
   EXPECT_TRUE(fs::exists(out / "report" / "index.html"));
+  // One penetration per density animated: the run's frames and page, copied into the report and
+  // embedded in index.html.
+  EXPECT_TRUE(fs::exists(out / "runs/max/seed_1_x0/F3.0000/frames/particles_000000.vtp"));
+  const std::string view = read_file(out / "report" / "view_max.html");
+  EXPECT_EQ(view, read_file(out / "runs/max/seed_1_x0/F3.0000/view.html"));
+  const std::string index = read_file(out / "report" / "index.html");
+  EXPECT_NE(index.find("One penetration per density"), std::string::npos);
+  EXPECT_NE(index.find("<iframe title=\"density max\""), std::string::npos);
   EXPECT_EQ(json_of(out / "report" / "parameters.json").at("grains").get<int>(), 60);
   expect_rejected(dir, "reproduce --preset slow",
                   "--preset: expected 'quick' or 'paper', got 'slow'");
