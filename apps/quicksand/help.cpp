@@ -133,8 +133,9 @@ bool print_command_help(const std::string& command, std::FILE* to) {
         "across MPI ranks. A killed study resumes where it stopped when started again with\n"
         "the same DIR: finished runs are kept, a half-written one is redone. Then DIR gets\n"
         "runs.csv, samples.csv and report/ (summary.json, figure tables, PNG and SVG\n"
-        "figures, index.html). reproduce runs an embedded preset: quick (the default,\n"
-        "under 30 minutes on two cores) or paper (examples/study_paper.toml).\n",
+        "figures, index.html with one animated penetration per density). reproduce runs an\n"
+        "embedded preset: quick (the default, under 30 minutes on two cores) or paper\n"
+        "(examples/study_paper.toml).\n",
         to);
     return true;
   }
