@@ -13,6 +13,7 @@
 #include "args.h"
 #include "child_process.h"
 #include "commands.h"
+#include "data_dir.h"
 #include "io/error.h"
 #include "progress.h"
 #include "study_presets.h"
@@ -90,9 +91,21 @@ int write_study_report(const fs::path& out, const qs::study::StudySpec& spec, in
     std::error_code ec;
     fs::copy_file(first / name, report / name, fs::copy_options::overwrite_existing, ec);
   }
+  // One penetration per density, animated: the page of its viewed run, which index.html embeds.
+  for (const qs::study::DensitySpec& d : spec.densities) {
+    std::error_code ec;
+    fs::copy_file(qs::study::viewed_run_folder(spec, out, d) / "view.html",
+                  report / ("view_" + d.label + ".html"), fs::copy_options::overwrite_existing, ec);
+  }
   // Figures and index.html: matplotlib from Debian, by /usr/bin/python3 (docs/decisions/0007).
   // The arguments go to the child as they are (no shell), so any folder name is safe.
-  const fs::path script = fs::path(QS_SOURCE_DIR) / "scripts" / "plot_study.py";
+  fs::path script;
+  try {
+    script = data_file("plot_study.py");
+  } catch (const std::runtime_error& e) {
+    print_error(std::string("the figures could not be drawn: ") + e.what());
+    return exit_failure;
+  }
   const ChildResult plot = run_child({"/usr/bin/python3", script.string(), report.string()}, quiet);
   if (plot.exit_status != 0) {
     print_error("the figures could not be drawn: " + plot.error);
@@ -162,7 +175,7 @@ int study_command(const std::vector<std::string>& arguments) {
     return exit_bad_input;
   }
   const fs::path out =
-      args.out ? fs::path(*args.out) : fs::path("runs") / fs::path(args.positional[0]).stem();
+      args.out ? fs::path(*args.out) : fs::path("out") / fs::path(args.positional[0]).stem();
   return execute_study(spec, out, args.jobs.value_or(default_jobs()), args.quiet,
                        args.kill_after_tasks.value_or(-1));
 }
