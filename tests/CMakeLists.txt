@@ -31,6 +31,13 @@ target_link_libraries(qs_living_quicksand_tests PRIVATE qs_experiments GTest::gt
 # One process: the smoke tests share a small prepared sample and one deep penetration.
 add_test(NAME qs_living_quicksand_tests COMMAND qs_living_quicksand_tests)
 
+# The science layer against the paper's expectations (docs/fidelity.md section 6): one process, one
+# calibrated sample shared by every test.
+add_executable(qs_science_tests experiments/science_test.cpp)
+target_link_libraries(qs_science_tests PRIVATE qs_experiments GTest::gtest_main)
+add_test(NAME qs_science_tests COMMAND qs_science_tests)
+set_tests_properties(qs_science_tests PROPERTIES LABELS slow)
+
 add_subdirectory(text)
 add_subdirectory(io)
 add_subdirectory(analysis)
