@@ -17,8 +17,9 @@ using qs::text::Json;
 TEST(Prepare, OneSampleAndItsSummary) {
   const fs::path dir = scratch("prepare_one");
   const fs::path out = dir / "sample";
-  const Result r = run_quicksand(
-      "prepare " + example("prepare.toml") + tiny_sample + " --out " + out.string(), dir);
+  const Result r = run_quicksand("prepare " + example("prepare.toml") + tiny_sample +
+                                     " --set settling.bond_number=1234.5 --out " + out.string(),
+                                 dir);
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_NE(r.err.find("prepare: seed 1: 60 grains"), std::string::npos) << r.err;
   for (const char* file : {"sample.qsc", "summary.json", "fig1a.png", "fig1b.png"})
@@ -27,9 +28,9 @@ TEST(Prepare, OneSampleAndItsSummary) {
   EXPECT_EQ(s.at("particles").get<int>(), 60);
   EXPECT_EQ(s.at("removed").get<int>(), 0);
   // Without tuning F_c is the settling value: Bo = F_c / (m g) = settling.bond_number.
-  EXPECT_EQ(s.at("bond_number").get<double>(), 2500.0);
+  EXPECT_EQ(s.at("bond_number").get<double>(), 1234.5);
   EXPECT_NEAR(s.at("cohesive_force").get<double>() / s.at("mean_grain_weight").get<double>(),
-              2500.0, 1e-9);
+              1234.5, 1e-9);
   const double nu = s.at("volume_fraction").get<double>();
   EXPECT_GT(nu, 0.0);
   EXPECT_LT(nu, 0.9069);  // below the densest packing of discs, pi / (2 sqrt 3)
@@ -133,9 +134,9 @@ TEST(Reproduce, ATinyPresetFromNothingToTheReport) {
   EXPECT_NE(index.find("<iframe title=\"density max\""), std::string::npos);
   EXPECT_EQ(json_of(out / "report" / "parameters.json").at("grains").get<int>(), 60);
   expect_rejected(dir, "reproduce --preset slow",
-                  "--preset: expected 'quick' or 'paper', got 'slow'");
+                  "--preset: expected 'quick', 'standard' or 'paper', got 'slow'");
   expect_rejected(dir, "reproduce " + example("study_quick.toml"),
-                  "quicksand reproduce: takes no file (use --preset quick|paper)");
+                  "quicksand reproduce: takes no file (use --preset quick|standard|paper)");
   expect_rejected(dir, "reproduce --set study.forces=[]",
                   "study.forces: expected a non-empty array of numbers");
 }

@@ -15,14 +15,18 @@ namespace qs::experiments {
 namespace {
 
 // A small sample, prepared once: 200 grains in a periodic box 16 wide (about 20 high), settled
-// with cohesion on every contact at the preparation's default Bond number, then bonded. The
-// barely-stable search is skipped to keep the tests short (it takes tens of seconds even here).
+// with cohesion on every contact, then bonded. The barely-stable search is skipped to keep the
+// tests short (it takes tens of seconds even here). Its model is written out (mu_r = 0.1,
+// Bo_settle = 2500), so that these smoke tests do not move with the calibrated defaults, which
+// qs_science_tests covers.
 const World& small_sample() {
   static const World sample = [] {
     prep::PrepareParams p;
     p.deposition.grains = 200;
     p.deposition.width = 16.0;
     p.deposition.seed = 3;
+    p.rolling_friction = 0.1;
+    p.settle_bond_number = 2500.0;
     p.tune_cohesion = false;
     p.collapse.max_time = 10.0;
     p.settle.max_time = 10.0;

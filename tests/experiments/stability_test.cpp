@@ -50,9 +50,11 @@ TEST_F(PreparedSample, CohesionWasTunedToAOnePercentBracket) {
 }
 
 TEST_F(PreparedSample, HoldsForALongTimeWithoutBreaksOrMotion) {
-  // 100 time units (4x the test time of the search), no bond may break and no grain may move more
-  // than 1 % of a mean diameter.
-  const TrialRecord r = test_stability(*sample_, report_->cohesion_force, 100.0, 0.05);
+  // 100 time units (4x the test time of the search), under the solver settings of the search (its
+  // sweep cap, trial_max_sweeps): no bond may break and no grain may move more than 1 % of a mean
+  // diameter.
+  const int cap = small_sample().trial_max_sweeps;
+  const TrialRecord r = test_stability(*sample_, report_->cohesion_force, 100.0, 0.05, cap);
   EXPECT_TRUE(r.stable);
   EXPECT_EQ(r.bonds_broken, 0);
   EXPECT_LT(r.max_displacement, 0.01);
