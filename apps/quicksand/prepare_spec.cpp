@@ -32,6 +32,7 @@ void read_preparation_tables(TableReader& top, qs::prep::PrepareParams& p) {
   p.friction = mat.number("friction", p.friction, Range::non_negative());
   p.rolling_friction = mat.number("rolling_friction", p.rolling_friction, Range::non_negative());
   p.rolling_length = mat.number("rolling_length", p.rolling_length, Range::non_negative());
+  p.bond_moment = mat.number("bond_moment", p.bond_moment, Range::non_negative());
   p.cohesion_range = mat.number("cohesion_range", p.cohesion_range, Range::positive());
   mat.finish();
 

@@ -46,6 +46,7 @@ qs::text::Json parameters_json(const qs::study::StudySpec& spec, int jobs, int r
           {"friction", p.friction},
           {"rolling_friction", p.rolling_friction},
           {"rolling_length", p.rolling_length},
+          {"bond_moment", p.bond_moment},
           {"cohesion_range", p.cohesion_range},
           {"settle_bond_number", p.settle_bond_number},
           {"dt", p.dt},

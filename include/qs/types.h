@@ -54,6 +54,9 @@ struct Material {
   // l_r of the rolling threshold (length), >= 0: 0 is the pair's reduced radius
   // r_red = r_a r_b / (r_a + r_b) (r_a on a wall); a positive value is one length for every pair.
   double rolling_length = 0.0;
+  // beta, >= 0: a bond's rolling threshold is mu_r l_r (R_n + (1 + beta) F_c), a moment capacity
+  // mu_r l_r beta F_c that the bond keeps even at full tension (eq. 11b). 0: the plain law.
+  double bond_moment = 0.0;
 };
 
 // Which contacts are cohesive (docs/theory.md section 3.2).

@@ -122,7 +122,7 @@ void anderson_mix(Workspace& ws, Anderson& a, double friction) {
     if constexpr (kRolling) {
       RollingRow& roll = ws.rolling[k];
       const double arm = r.ra + r.rb;
-      const double m = project_rolling(r, roll, rn, x[2] * arm);
+      const double m = project_rolling(roll, rn, x[2] * arm);
       dm = m - roll.m;
       roll.m = m;
       a.point[width * k + 2].x = m / arm;

@@ -31,12 +31,13 @@ struct ContactRow {
   double kn = 0.0;
   double kt = 0.0;
   double kr = 0.0;
-  double lower = 0.0;        // lower bound of R_n: -b F_c (force)
-  double shift = 0.0;        // b F_c, added to R_n in the friction thresholds (force)
-  double rolling_arm = 0.0;  // mu_r l_r (length), eq. (11)
-  double rn = 0.0;           // R_n (force)
-  double rt = 0.0;           // R_t (force)
-  double m = 0.0;            // rolling torque M (force length)
+  double lower = 0.0;          // lower bound of R_n: -b F_c (force)
+  double shift = 0.0;          // b F_c, added to R_n in the friction thresholds (force)
+  double rolling_arm = 0.0;    // mu_r l_r (length), eq. (11)
+  double rolling_shift = 0.0;  // added to R_n in the rolling threshold: b F_c (1 + beta bonded)
+  double rn = 0.0;             // R_n (force)
+  double rt = 0.0;             // R_t (force)
+  double m = 0.0;              // rolling torque M (force length)
 };
 
 // R_n above its lower bound: the contact carries load (SolvedContact::active, StepStats::closed).

@@ -86,6 +86,8 @@ void build_contact_rows(const Model& model, const State& state, StepScratch& scr
     const double r_red = wall ? row.ra : row.ra * row.rb / (row.ra + row.rb);
     const double arm = material.rolling_length > 0.0 ? material.rolling_length : r_red;
     row.rolling_arm = material.rolling_friction * arm;
+    row.rolling_shift =
+        row.shift * (1.0 + (cohesive && mem.bonded ? material.bond_moment : 0.0));  // eq. (11b)
     row.rn = mem.normal_force;
     row.rt = mem.tangential_force;
     row.m = mem.rolling_torque;

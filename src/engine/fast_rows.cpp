@@ -42,7 +42,7 @@ void pack(std::span<const ContactRow> rows, std::span<const BodyVelocity> veloci
     f.shift = r.shift;
     f.rn = r.rn;
     f.rt = r.rt;
-    if (rolling) ws.rolling[k] = {r.kr, r.rolling_arm, r.m};
+    if (rolling) ws.rolling[k] = {r.kr, r.rolling_arm, r.m, r.rolling_shift};
   }
 }
 

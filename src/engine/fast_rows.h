@@ -41,9 +41,10 @@ struct alignas(64) FastRow {
 static_assert(sizeof(FastRow) == 128);
 
 struct RollingRow {
-  double kr = 0.0;   // I_r / dt
-  double arm = 0.0;  // mu_r r_red
-  double m = 0.0;    // rolling torque
+  double kr = 0.0;     // I_r / dt
+  double arm = 0.0;    // mu_r l_r
+  double m = 0.0;      // rolling torque
+  double shift = 0.0;  // b F_c (1 + beta bonded), eq. (11b)
 };
 
 struct alignas(32) FastBody {
@@ -102,8 +103,8 @@ inline double project_tangential(const FastRow& row, double friction, double rn,
   const double limit = friction * (rn + row.shift);
   return std::clamp(rt, -limit, limit);
 }
-inline double project_rolling(const FastRow& row, const RollingRow& roll, double rn, double m) {
-  const double rolling_limit = roll.arm * (rn + row.shift);
+inline double project_rolling(const RollingRow& roll, double rn, double m) {
+  const double rolling_limit = roll.arm * (rn + roll.shift);
   return std::clamp(m, -rolling_limit, rolling_limit);
 }
 
@@ -152,7 +153,7 @@ inline void visit(FastRow& row, RollingRow* roll, FastBody* body, double frictio
   if constexpr (kRolling) {
     const double wa = va.w - row.ia * row.ra * dtf;
     const double wb = vb.w - row.ib * row.rb * dtf;
-    m = project_rolling(row, *roll, rn, roll->m - (omega * roll->kr) * (wb - wa));
+    m = project_rolling(*roll, rn, roll->m - (omega * roll->kr) * (wb - wa));
     dm = m - roll->m;
   }
   apply_change(row, body, dn, dtf, dm);

@@ -38,7 +38,7 @@ void count_contact_states(std::span<const ContactRow> rows, const Material& mate
     ++stats.closed;
     const double limit = material.friction * (row.rn + row.shift);
     if (limit > 0.0 && std::abs(row.rt) >= limit * (1.0 - 1e-12)) ++stats.sliding;
-    const double rolling_limit = row.rolling_arm * (row.rn + row.shift);
+    const double rolling_limit = row.rolling_arm * (row.rn + row.rolling_shift);
     if (rolling_limit > 0.0 && std::abs(row.m) >= rolling_limit * (1.0 - 1e-12)) ++stats.rolling;
   }
 }

@@ -48,7 +48,7 @@ inline void solve_row(ContactRow& row, double friction, std::span<BodyVelocity> 
     // Rolling, eq. (11), with the spins already updated by this visit's tangential change.
     const double wa = va.w - row.ia * row.ra * dtf;
     const double wb = vb.w - row.ib * row.rb * dtf;
-    const double rolling_limit = row.rolling_arm * (rn + row.shift);
+    const double rolling_limit = row.rolling_arm * (rn + row.rolling_shift);
     m = std::clamp(row.m - row.kr * (wb - wa), -rolling_limit, rolling_limit);
     dm = m - row.m;
   }

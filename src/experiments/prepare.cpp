@@ -47,6 +47,7 @@ World make_deposit_world(const PrepareParams& p, const std::vector<DiscDef>& dis
   def.material.friction = p.friction;
   def.material.rolling_friction = p.rolling_friction;
   def.material.rolling_length = p.rolling_length;
+  def.material.bond_moment = p.bond_moment;
   def.material.cohesion_range = p.cohesion_range;
   def.cohesion = CohesionMode::all_in_range;
   def.solver.dt = p.dt;

@@ -51,6 +51,7 @@ void for_each_setting(D& d, std::uint32_t version, F&& f) {
   field("cohesion force", d.material.cohesion_force, 1);
   field("cohesion range", d.material.cohesion_range, 1);
   field("rolling length", d.material.rolling_length, 3);
+  field("bond moment", d.material.bond_moment, 4);
   field("cohesion mode", d.cohesion, 1);
   field("bond time", d.bond_time, 1);
   field("dt", d.solver.dt, 1);

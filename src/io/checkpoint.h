@@ -17,7 +17,7 @@ namespace qs::io {
 
 // Version 2 stores every SolverSettings field. Version 1 files, which lack the kernel, relaxation,
 // threads, anderson, anderson_every and domains, are still read: those take their defaults.
-inline constexpr std::uint32_t checkpoint_version = 3;
+inline constexpr std::uint32_t checkpoint_version = 4;
 
 struct Checkpoint {
   std::uint32_t version = checkpoint_version;  // the format version it was read from

@@ -258,6 +258,7 @@ double read_material(TableReader r, WorldDef& w) {
   m.cohesion_force = r.number("cohesion_force", m.cohesion_force, Range::non_negative());
   m.cohesion_range = r.number("cohesion_range", m.cohesion_range, Range::non_negative());
   m.rolling_length = r.number("rolling_length", m.rolling_length, Range::non_negative());
+  m.bond_moment = r.number("bond_moment", m.bond_moment, Range::non_negative());
   const std::string mode =
       r.choice("cohesion", "all_in_range", options({"all_in_range", "bonded"}));
   w.cohesion = mode == "bonded" ? CohesionMode::bonded : CohesionMode::all_in_range;

@@ -109,6 +109,68 @@ TEST(Incline, RollingLengthSetsTheThreshold) {
   EXPECT_LT(std::abs(roll_down_incline(theta, mu, mu_r).speed), 1e-9);
 }
 
+// A disc bonded to an incline (cohesion F_c = its weight m g, bonded after the first step, mu = 0.9
+// so that it never slides): with a bond moment beta the rolling threshold is
+// mu_r r (R_n + (1 + beta) F_c), eq. (11b), and R_n = m g cos(theta) at rest, so the disc holds
+// while
+//   sin(theta) <= mu_r (cos(theta) + 1 + beta)
+// and above it rolls with a = 2/3 g (sin(theta) - mu_r (cos(theta) + 1 + beta)).
+InclineResult roll_bonded(double theta, double mu_r, double beta, double T = 2.0) {
+  WorldDef def = exact_solver(1e-3);
+  def.material.friction = 0.9;
+  def.material.rolling_friction = mu_r;
+  def.material.bond_moment = beta;
+  def.material.cohesion_range = 0.01;
+  def.cohesion = CohesionMode::all_in_range;
+  World world(def);
+  const Vec2 normal{-std::sin(theta), std::cos(theta)};
+  world.add_wall({WallShape::half_plane, {0.0, 0.0}, normal, {}});
+  DiscDef d;
+  d.radius = 0.5;
+  d.position = 0.5 * normal;
+  world.add_disc(d);
+  world.set_cohesion_force(world.model().mass[0] * 1.0);  // g = 1
+  world.step();
+  EXPECT_EQ(world.bond_closed_contacts(), 1);
+  world.mutable_def().cohesion = CohesionMode::bonded;
+  const int steps = static_cast<int>(std::lround(T / def.solver.dt));
+  for (int s = 1; s < steps; ++s)
+    world.step();
+  const Vec2 down_slope{-std::cos(theta), -std::sin(theta)};
+  InclineResult r;
+  r.speed = dot(world.state().velocity[0], down_slope);
+  r.acceleration = r.speed / world.state().time;
+  r.slip = r.speed - world.state().angular_velocity[0] * d.radius;
+  return r;
+}
+
+// The angle where sin(theta) = mu_r (cos(theta) + k): theta = asin(mu_r k / s) + atan(mu_r),
+// s = sqrt(1 + mu_r^2).
+double rolling_angle(double mu_r, double k) {
+  return std::asin(mu_r * k / std::sqrt(1.0 + mu_r * mu_r)) + std::atan(mu_r);
+}
+
+TEST(Incline, BondMomentRaisesTheRollingThreshold) {
+  const double mu_r = 0.2, beta = 2.0;
+  const double plain = rolling_angle(mu_r, 1.0);          // 22.6 degrees
+  const double bonded = rolling_angle(mu_r, 1.0 + beta);  // 47.3 degrees
+  const double between = 0.5 * (plain + bonded);
+  // Between the two thresholds: the plain bond rolls, the bond with a moment holds.
+  EXPECT_GT(roll_bonded(between, mu_r, 0.0).speed, 0.1);
+  EXPECT_LT(std::abs(roll_bonded(between, mu_r, beta).speed), 1e-9);
+  EXPECT_LT(std::abs(roll_bonded(0.98 * bonded, mu_r, beta).speed), 1e-9);
+  // Just above it rolls, at the acceleration the threshold leaves, without slipping: the first
+  // step (cohesive, not yet bonded) under mu_r r (R_n + F_c), every later one under eq. (11b), so
+  // implicit Euler gives v(T) = a_1 dt + a (T - dt) exactly.
+  const double theta = 1.02 * bonded;
+  const InclineResult r = roll_bonded(theta, mu_r, beta);
+  const double a1 = 2.0 / 3.0 * (std::sin(theta) - mu_r * (std::cos(theta) + 1.0));
+  const double a = 2.0 / 3.0 * (std::sin(theta) - mu_r * (std::cos(theta) + 1.0 + beta));
+  const double dt = 1e-3, T = 2.0;
+  EXPECT_NEAR(r.speed / (a1 * dt + a * (T - dt)), 1.0, 1e-5);
+  EXPECT_NEAR(r.slip, 0.0, 1e-6);
+}
+
 // A vertical chain of n bonded discs hanging from a ceiling: the top contact carries n m g.
 struct ChainResult {
   double top_gap;

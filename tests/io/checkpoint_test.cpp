@@ -47,6 +47,7 @@ TEST(Checkpoint, StoresEverySolverSetting) {
   s.anderson_every = 2;
   s.domains = 5;
   world.mutable_def().material.rolling_length = 0.3;
+  world.mutable_def().material.bond_moment = 2.5;
   const Checkpoint back = decode_checkpoint(encode_checkpoint(sample_checkpoint(world)), "t");
   const SolverSettings& b = back.model.def.solver;
   EXPECT_EQ(b.kernel, SolverKernel::colored);
@@ -56,6 +57,7 @@ TEST(Checkpoint, StoresEverySolverSetting) {
   EXPECT_EQ(b.anderson_every, 2);
   EXPECT_EQ(b.domains, 5);
   EXPECT_EQ(back.model.def.material.rolling_length, 0.3);
+  EXPECT_EQ(back.model.def.material.bond_moment, 2.5);
   EXPECT_TRUE(same_settings(world.model().def, back));
   WorldDef other = world.model().def;
   other.solver.domains = 6;
@@ -147,7 +149,7 @@ TEST(Checkpoint, DamagedFilesAreRejected) {
   future[8] = 9;
   EXPECT_EQ(
       decode_error(future),
-      "run/checkpoint.qsc: checkpoint format version 9, this quicksand reads versions 1 to 3");
+      "run/checkpoint.qsc: checkpoint format version 9, this quicksand reads versions 1 to 4");
 }
 
 // The format writes these types field by field; when one grows, add the field to its list
@@ -157,10 +159,10 @@ TEST(Checkpoint, EngineTypesHaveTheFieldsTheFormatKnows) {
   EXPECT_EQ(sizeof(ContactMemory), 48u) << "ContactMemory changed: update qs/fields.h";
   EXPECT_EQ(sizeof(State), 200u) << "State changed: update qs/fields.h";
   EXPECT_EQ(sizeof(WallDef), 56u) << "WallDef changed: update src/io/checkpoint.cpp";
-  EXPECT_EQ(sizeof(Material), 40u) << "Material changed: update src/io/checkpoint.cpp";
+  EXPECT_EQ(sizeof(Material), 48u) << "Material changed: update src/io/checkpoint.cpp";
   EXPECT_EQ(sizeof(SolverSettings), 80u) << "SolverSettings changed: update src/io/checkpoint.cpp";
-  EXPECT_EQ(sizeof(WorldDef), 192u) << "WorldDef changed: update src/io/checkpoint.cpp";
-  EXPECT_EQ(sizeof(ModelInputs), 312u) << "ModelInputs changed: update src/io/checkpoint.cpp";
+  EXPECT_EQ(sizeof(WorldDef), 200u) << "WorldDef changed: update src/io/checkpoint.cpp";
+  EXPECT_EQ(sizeof(ModelInputs), 320u) << "ModelInputs changed: update src/io/checkpoint.cpp";
 }
 
 }  // namespace

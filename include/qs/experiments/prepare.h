@@ -26,6 +26,7 @@ struct PrepareParams {
   double friction = 0.3;              // mu
   double rolling_friction = 0.3;      // mu_r (docs/decisions/0010)
   double rolling_length = 0.0;        // l_r (length); 0: the reduced radius (Material)
+  double bond_moment = 0.0;           // beta of eq. (11b): a bond's moment capacity (Material)
   double cohesion_range = 0.005;      // d_c (length): 0.01 <r>
   double settle_bond_number = 650.0;  // F_c / (m g_eff) while settling: sets the density
   double dt = 0.002;                  // time step (time)
