@@ -7,7 +7,10 @@
 #include <cstdio>
 #include <numbers>
 #include <stdexcept>
+#include <string>
 #include <vector>
+
+#include "text/files.h"
 
 namespace qs::io {
 namespace {
@@ -48,6 +51,12 @@ std::vector<Vec2> clip_solid(const std::array<double, 4>& view, const WallDef& w
     if ((sa < 0.0) != (sb < 0.0) && sa != sb) out.push_back(a + (sa / (sa - sb)) * (b - a));
   }
   return out;
+}
+
+// cairo's PNG writer calls this with each chunk of the encoded file.
+cairo_status_t append_bytes(void* closure, const unsigned char* data, unsigned int length) {
+  static_cast<std::string*>(closure)->append(reinterpret_cast<const char*>(data), length);
+  return CAIRO_STATUS_SUCCESS;
 }
 
 }  // namespace
@@ -204,16 +213,15 @@ void write_png(const std::filesystem::path& path, const World& world, ImageField
   cairo_show_text(cr, caption);
 
   cairo_destroy(cr);
-  const std::string temp = path.string() + ".tmp";
-  const cairo_status_t status = cairo_surface_write_to_png(surface, temp.c_str());
+  // Encoded in memory, then written by the one atomic writer (text/files.h).
+  std::string png;
+  const cairo_status_t status = cairo_surface_write_to_png_stream(surface, append_bytes, &png);
   cairo_surface_destroy(surface);
   if (status != CAIRO_STATUS_SUCCESS) {
     throw std::runtime_error("cannot write " + path.string() + ": " +
                              cairo_status_to_string(status));
   }
-  std::error_code ec;
-  std::filesystem::rename(temp, path, ec);
-  if (ec) throw std::runtime_error("cannot rename onto " + path.string() + ": " + ec.message());
+  text::write_file_atomic(path, png);
 }
 
 }  // namespace qs::io

@@ -13,9 +13,23 @@
 namespace qs::text {
 namespace {
 
-[[noreturn]] void fail(const std::filesystem::path& path, const char* what) {
+[[noreturn]] void fail(const std::filesystem::path& path, const char* what, int error) {
   throw std::runtime_error("cannot " + std::string(what) + " " + path.string() + ": " +
-                           std::strerror(errno));
+                           std::strerror(error));
+}
+
+// Writes every byte to `fd`, retrying short writes; false (errno set) on failure.
+bool write_all(int fd, std::string_view bytes) {
+  std::size_t done = 0;
+  while (done < bytes.size()) {
+    const ssize_t n = ::write(fd, bytes.data() + done, bytes.size() - done);
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      return false;
+    }
+    done += static_cast<std::size_t>(n);
+  }
+  return true;
 }
 
 }  // namespace
@@ -23,23 +37,26 @@ namespace {
 void write_file_atomic(const std::filesystem::path& path, std::string_view bytes) {
   const std::filesystem::path temp = path.string() + ".tmp";
   const int fd = ::open(temp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-  if (fd < 0) fail(temp, "create");
-  std::size_t done = 0;
-  while (done < bytes.size()) {
-    const ssize_t n = ::write(fd, bytes.data() + done, bytes.size() - done);
-    if (n < 0) {
-      if (errno == EINTR) continue;
-      ::close(fd);
-      fail(temp, "write");
-    }
-    done += static_cast<std::size_t>(n);
-  }
-  if (::fsync(fd) != 0) {
+  if (fd < 0) fail(path, "write", errno);
+  // On any failure: the temporary goes, the old file stays as it was.
+  auto give_up = [&](const char* what) {
+    const int error = errno;
     ::close(fd);
-    fail(temp, "flush");
+    ::unlink(temp.c_str());
+    fail(path, what, error);
+  };
+  if (!write_all(fd, bytes)) give_up("write");
+  if (::fsync(fd) != 0) give_up("write");
+  if (::close(fd) != 0) {
+    const int error = errno;
+    ::unlink(temp.c_str());
+    fail(path, "write", error);
   }
-  if (::close(fd) != 0) fail(temp, "close");
-  if (::rename(temp.c_str(), path.c_str()) != 0) fail(path, "rename onto");
+  if (::rename(temp.c_str(), path.c_str()) != 0) {
+    const int error = errno;
+    ::unlink(temp.c_str());
+    fail(path, "write", error);
+  }
   // Make the rename itself durable.
   const std::filesystem::path folder = path.has_parent_path() ? path.parent_path() : ".";
   const int dir = ::open(folder.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
@@ -60,6 +77,27 @@ std::string read_file(const std::filesystem::path& path) {
   bytes << in.rdbuf();
   if (in.bad()) throw std::runtime_error(path.string() + ": cannot read: read error");
   return bytes.str();
+}
+
+AppendFile::AppendFile(const std::filesystem::path& path, const char* mode) : path_(path) {
+  file_ = std::fopen(path.c_str(), mode);
+  if (file_ == nullptr) fail(path_, "write", errno);
+}
+
+AppendFile::~AppendFile() {
+  // The rows not flushed yet are not claimed by anything: losing them on an error is harmless.
+  if (file_ != nullptr) std::fclose(file_);
+}
+
+void AppendFile::append(std::string_view bytes) {
+  if (std::fwrite(bytes.data(), 1, bytes.size(), file_) != bytes.size()) {
+    fail(path_, "write", errno);
+  }
+}
+
+void AppendFile::flush() {
+  if (std::fflush(file_) != 0) fail(path_, "write", errno);
+  if (::fsync(fileno(file_)) != 0) fail(path_, "write", errno);
 }
 
 }  // namespace qs::text
