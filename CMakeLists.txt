@@ -63,6 +63,7 @@ add_library(qs_engine
   src/engine/work.cpp
   src/engine/bonds.cpp
   src/engine/integrate.cpp
+  src/engine/check.cpp
 )
 target_include_directories(qs_engine PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
                                             $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)

@@ -1,6 +1,7 @@
 include(GoogleTest)
 add_executable(qs_engine_tests
   engine/broad_phase_test.cpp
+  engine/check_test.cpp
   engine/rng_test.cpp
   engine/contact_law_test.cpp
   engine/pile_test.cpp

@@ -213,6 +213,15 @@ struct StepWork {
   }
 };
 
+// A step gone wrong numerically, as the check stage after integration finds it (src/engine/
+// check.cpp, docs/reliability.md). The engine only reports it; the caller decides.
+enum class StepFault : std::uint8_t {
+  none = 0,
+  non_finite = 1,     // a disc's position, angle or velocity, or the kinetic energy, is not finite
+  overlap = 2,        // a pair ends the step overlapping by more than half its smaller radius
+  energy_growth = 3,  // undriven, the kinetic energy grew beyond what gravity and cohesion give
+};
+
 // What one step did. Kept as data; the engine prints nothing.
 struct StepStats {
   int sweeps = 0;                        // NSGS sweeps used
@@ -231,6 +240,12 @@ struct StepStats {
   double mean_overlap = 0.0;    // mean(-gap) over overlapping rows (length)
   double kinetic_energy = 0.0;  // after the step
   StepWork work;                // the work of every force over the step
+  // The first fault the check stage found, the disc it names, for an overlap the other body (a
+  // disc, or ContactMemory::wall_flag | w), and the overlap (length) or the energy excess.
+  StepFault fault = StepFault::none;
+  std::uint32_t fault_disc = 0;
+  std::uint32_t fault_other = 0;
+  double fault_value = 0.0;
   // Wall-clock time of each stage of World::step (seconds), in the order they run.
   double seconds_broad_phase = 0.0;    // candidate pairs
   double seconds_contacts = 0.0;       // contact rows and the memory carried over
@@ -239,9 +254,10 @@ struct StepStats {
   double seconds_work = 0.0;           // the work of the forces
   double seconds_bonds = 0.0;          // contact memory and bond life cycle
   double seconds_integrate = 0.0;      // positions, time, kinetic energy
+  double seconds_check = 0.0;          // the numerical-fault check
   double seconds_step() const {
     return seconds_broad_phase + seconds_contacts + seconds_free_velocity + seconds_solve +
-           seconds_work + seconds_bonds + seconds_integrate;
+           seconds_work + seconds_bonds + seconds_integrate + seconds_check;
   }
 };
 

@@ -5,6 +5,7 @@
 //   work.cpp           the work of every force over the step (eqs. 7a-7c)
 //   bonds.cpp          contact memory from the solved rows and the bond life cycle (section 3.2)
 //   integrate.cpp      positions from the new velocities (eq. 7), time, kinetic energy
+//   check.cpp          numerical faults (non-finite values, runaway overlaps, energy growth)
 // Each reads the Model, the State and the scratch the stages before it left.
 #pragma once
 
@@ -46,5 +47,8 @@ void account_work(const Model& model, const State& state, const StepScratch& scr
 void update_contact_memory(const Model& model, State& state, StepScratch& scratch,
                            StepStats& stats);
 void integrate(const Model& model, State& state, const StepScratch& scratch, StepStats& stats);
+// Reads only; `kinetic_before` is the kinetic energy at the start of the step.
+void check_step(const Model& model, const State& state, const StepScratch& scratch,
+                double kinetic_before, StepStats& stats);
 
 }  // namespace qs::detail

@@ -6,6 +6,7 @@
 #include <chrono>
 #include <numbers>
 
+#include "qs/diagnostics.h"
 #include "qs/fields.h"
 #include "stages.h"
 
@@ -164,6 +165,7 @@ ModelInputs World::inputs() const {
 void World::step() {
   detail::StepScratch& scratch = *scratch_;
   stats_ = StepStats{};
+  const double kinetic_before = kinetic_energy(model_, state_);  // for the check stage
   StageTimer timer;
   detail::find_candidate_pairs(model_, state_, scratch);
   stats_.seconds_broad_phase = timer.lap();
@@ -179,6 +181,8 @@ void World::step() {
   stats_.seconds_bonds = timer.lap();
   detail::integrate(model_, state_, scratch, stats_);
   stats_.seconds_integrate = timer.lap();
+  detail::check_step(model_, state_, scratch, kinetic_before, stats_);
+  stats_.seconds_check = timer.lap();
 }
 
 std::size_t World::solved_contact_count() const {

@@ -3,7 +3,10 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
+#include <thread>
+#include <vector>
 
 #include "scenes.h"
 
@@ -177,9 +180,10 @@ TEST(SolverKernel, AndersonMixingCutsTheSweeps) {
   EXPECT_LT(max_velocity_difference(a, b), 1e-3);
 }
 
-// The state hash after 300 steps of 600 cohesive discs with rolling friction falling into a box
-// (seed `seed`), solved with `solver` (dt 0.01 is set here).
-std::uint64_t hash_after_cohesive_fall(SolverSettings solver, std::uint64_t seed) {
+// The state hash after `steps` steps of `discs` cohesive discs with rolling friction falling into
+// a box (seed `seed`), solved with `solver` (dt 0.01 is set here).
+std::uint64_t hash_after_cohesive_fall(SolverSettings solver, std::uint64_t seed, int discs = 600,
+                                       int steps = 300) {
   WorldDef def;
   solver.dt = 0.01;
   def.solver = solver;
@@ -187,8 +191,8 @@ std::uint64_t hash_after_cohesive_fall(SolverSettings solver, std::uint64_t seed
   def.material.cohesion_force = 0.2;
   def.material.cohesion_range = 0.02;
   World world(def);
-  test::fill_box(world, 600, 20.0, seed);
-  for (int s = 0; s < 300; ++s)
+  test::fill_box(world, discs, 20.0, seed);
+  for (int s = 0; s < steps; ++s)
     world.step();
   return hash_state(world.state());
 }
@@ -240,6 +244,54 @@ TEST(SolverKernel, AndersonMixingIgnoresTheThreadCount) {
     return hash_after_cohesive_fall(s, 13);
   };
   EXPECT_EQ(run(1), run(2));
+}
+
+// Busy threads, one per core, for as long as the object lives: another job loading the machine.
+class CoreLoad {
+ public:
+  CoreLoad() {
+    const unsigned cores = std::max(2u, std::thread::hardware_concurrency());
+    for (unsigned c = 0; c < cores; ++c) {
+      threads_.emplace_back([this] {
+        std::uint64_t x = 1;
+        while (!stop_.load(std::memory_order_relaxed))
+          x = x * 6364136223846793005ULL + 1442695040888963407ULL;
+        sink_.fetch_add(x, std::memory_order_relaxed);
+      });
+    }
+  }
+  ~CoreLoad() {
+    stop_ = true;
+    for (std::thread& t : threads_)
+      t.join();
+  }
+  CoreLoad(const CoreLoad&) = delete;
+  CoreLoad& operator=(const CoreLoad&) = delete;
+
+ private:
+  std::atomic<bool> stop_{false};
+  std::atomic<std::uint64_t> sink_{0};
+  std::vector<std::thread> threads_;
+};
+
+// While every core is busy with other work (workers descheduled at any moment, in any order), the
+// threaded kernels still give the bits of one thread, for 1 to 4 threads.
+TEST(SolverKernel, ThreadedKernelsAreBitIdenticalForOneToFourThreadsUnderLoad) {
+  auto run = [](SolverKernel kernel, int threads) {
+    SolverSettings s;
+    s.tolerance = 1e-4;
+    s.kernel = kernel;
+    s.threads = threads;
+    s.domains = 3;
+    return hash_after_cohesive_fall(s, 17, 200, 150);
+  };
+  for (const SolverKernel kernel : {SolverKernel::colored, SolverKernel::domains}) {
+    const std::uint64_t alone = run(kernel, 1);
+    const CoreLoad load;
+    for (int threads = 1; threads <= 4; ++threads)
+      EXPECT_EQ(alone, run(kernel, threads))
+          << "kernel " << static_cast<int>(kernel) << ", " << threads << " threads";
+  }
 }
 
 }  // namespace
