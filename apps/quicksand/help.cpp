@@ -4,6 +4,7 @@
 #include "commands.h"
 #include "data_dir.h"
 #include "io/build_info.h"
+#include "io/error.h"
 
 namespace quicksand {
 
@@ -244,7 +245,8 @@ void print_version() {
 }
 
 void print_error(const std::string& message) {
-  std::fprintf(stderr, "quicksand: error: %s\n", message.c_str());
+  // One line whatever the message quotes (a path with a line break in it).
+  std::fprintf(stderr, "quicksand: error: %s\n", qs::io::InputError::one_line(message).c_str());
 }
 
 }  // namespace quicksand
