@@ -8,6 +8,7 @@ add_library(qs_io
   checkpoint.cpp
   error.cpp
   image.cpp
+  memory.cpp
   particles.cpp
   scene_parse.cpp
   series.cpp

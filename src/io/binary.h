@@ -19,7 +19,20 @@ namespace qs::io {
 class Encoder {
  public:
   std::string out;
-  void u8(std::uint8_t v) { out += static_cast<char>(v); }
+  // An encoder that writes nothing and counts the bytes it would write, to reserve them first.
+  static Encoder counting() {
+    Encoder e;
+    e.counting_ = true;
+    return e;
+  }
+  std::size_t size() const { return counting_ ? counted_ : out.size(); }
+  void u8(std::uint8_t v) {
+    if (counting_) {
+      ++counted_;
+    } else {
+      out += static_cast<char>(v);
+    }
+  }
   void u32(std::uint32_t v) {
     for (int k = 0; k < 4; ++k)
       u8(static_cast<std::uint8_t>(v >> (8 * k)));
@@ -36,8 +49,16 @@ class Encoder {
   }
   void str(std::string_view s) {
     u64(s.size());
-    out.append(s);
+    if (counting_) {
+      counted_ += s.size();
+    } else {
+      out.append(s);
+    }
   }
+
+ private:
+  bool counting_ = false;
+  std::size_t counted_ = 0;
 };
 
 class Decoder {

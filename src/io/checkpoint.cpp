@@ -281,17 +281,22 @@ bool same_settings(const WorldDef& def, const Checkpoint& c) {
 }
 
 std::string encode_checkpoint(const Checkpoint& c) {
-  Encoder e;
-  for_each_part(c, checkpoint_version, [&e](const char*, const auto& part) { put(e, part); });
-  e.out += c.run_data;
+  // Counted first, then written once into a buffer of exactly its size: a large state is never
+  // held twice, nor in a buffer grown by doubling (docs/reliability.md, "Memory").
+  Encoder count = Encoder::counting();
+  for_each_part(c, checkpoint_version,
+                [&count](const char*, const auto& part) { put(count, part); });
+  const std::size_t payload = count.size() + c.run_data.size();
 
   Encoder file;
+  file.out.reserve(header_size + payload + trailer_size);
   file.out.append(magic, sizeof magic);
   file.u32(checkpoint_version);
   file.u32(0);
-  file.u64(e.out.size());
-  file.out += e.out;
-  file.u64(fnv1a(e.out));
+  file.u64(payload);
+  for_each_part(c, checkpoint_version, [&file](const char*, const auto& part) { put(file, part); });
+  file.out += c.run_data;
+  file.u64(fnv1a(std::string_view(file.out).substr(header_size)));
   return std::move(file.out);
 }
 

@@ -3,13 +3,18 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <numbers>
 
 #include "io/error.h"
+#include "io/memory.h"
 #include "qs/rng.h"
 #include "text/numbers.h"
 
 namespace qs::io {
 namespace {
+
+// The jamming coverage of random sequential addition of equal discs in the plane.
+constexpr double random_addition_jamming = 0.547;
 
 double draw_radius(const RadiusSpec& spec, Rng& rng) {
   return spec.min == spec.max ? spec.min : rng.uniform(spec.min, spec.max);
@@ -46,6 +51,20 @@ void make_box_fill(const ParticleBlock& b, DiscList& out, const std::string& lab
   if (x1 - x0 < 2.0 * b.radius.max || y1 - y0 < 2.0 * b.radius.max) {
     throw InputError(b.where + ": box_fill: the box is smaller than a disc of radius " +
                      text::format_number(b.radius.max));
+  }
+  // Random sequential addition jams at a covered fraction of 0.547 for equal discs (Hinrichsen,
+  // Feder and Jossang, J. Stat. Phys. 44, 793 (1986)): a box whose area the discs would cover
+  // beyond that, even at their smallest radius, cannot take them. Refused before any work.
+  const double covered = static_cast<double>(b.count) * std::numbers::pi * b.radius.min *
+                         b.radius.min / ((x1 - x0) * (y1 - y0));
+  if (covered > random_addition_jamming) {
+    char fraction[32];
+    std::snprintf(fraction, sizeof fraction, "%.3g", covered);
+    throw InputError(b.where + ": box_fill cannot fit " + std::to_string(b.count) +
+                     " discs: at radius " + text::format_number(b.radius.min) +
+                     " they would cover " + fraction + " of the box, beyond the " +
+                     text::format_number(random_addition_jamming) +
+                     " at which random addition jams (expected a larger box or a smaller count)");
   }
   const double cell = 2.0 * b.radius.max;
   const auto nx = static_cast<std::int64_t>(std::ceil((x1 - x0) / cell));
@@ -103,6 +122,15 @@ std::string block_label(const ParticleBlock& b, std::size_t index) {
   std::string label = b.where.empty() ? "particles[" + std::to_string(index) + "]" : b.where;
   if (!b.name.empty()) label += " '" + b.name + "'";
   return label;
+}
+
+// Discs the generated blocks and the bodies make: known before anything is made.
+std::uint64_t generated_discs(const Scene& scene) {
+  std::uint64_t n = scene.bodies.size();
+  for (const ParticleBlock& b : scene.particles) {
+    if (b.kind != ParticleKind::file) n += static_cast<std::uint64_t>(b.count);
+  }
+  return n;
 }
 
 }  // namespace
@@ -166,6 +194,10 @@ std::vector<DiscDef> parse_particle_text(std::string_view text, const std::strin
 
 DiscList make_discs(const Scene& scene) {
   DiscList out;
+  // The memory the discs will need, checked before any is made; a particle file's lines count
+  // once it is read (its text is small beside what its discs need).
+  std::uint64_t expected = generated_discs(scene);
+  check_memory(expected, scene.file.string());
   for (std::size_t k = 0; k < scene.particles.size(); ++k) {
     const ParticleBlock& b = scene.particles[k];
     const std::string label = block_label(b, k);
@@ -183,6 +215,8 @@ DiscList make_discs(const Scene& scene) {
         } catch (const InputError& e) {
           throw InputError(b.where + ": particles[" + std::to_string(k) + "].path: " + e.what());
         }
+        expected += static_cast<std::uint64_t>(std::count(text.begin(), text.end(), '\n')) + 1;
+        check_memory(expected, b.path.string());
         std::vector<std::string> origin;
         std::vector<DiscDef> read = parse_particle_text(text, b.path.string(), &origin);
         for (std::size_t i = 0; i < read.size(); ++i) {

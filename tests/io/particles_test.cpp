@@ -59,10 +59,37 @@ TEST(Particles, BoxFillIsDeterministicInsideTheBoxAndFreeOfOverlaps) {
   EXPECT_NE(c.discs[0].position, a.discs[0].position);
 }
 
+// A 5 x 5 box takes discs of radius 0.5 (0.785 each) up to the jamming coverage of random
+// addition, 0.547: 17.4 discs. 18 are refused before any is placed; 17 are tried, and with 50
+// attempts a disc the filling itself gives up.
 TEST(Particles, BoxFillThatCannotFitSaysSo) {
-  const Scene s =
-      scene_of("[[particles]]\nkind='box_fill'\ncount=500\nbox=[0,0,5,5]\nmax_attempts=50");
-  EXPECT_NE(error_of(s).find("box_fill placed only"), std::string::npos);
+  const auto fill = [](int count) {
+    return scene_of("[[particles]]\nkind='box_fill'\ncount=" + std::to_string(count) +
+                    "\nbox=[0,0,5,5]\nmax_attempts=50");
+  };
+  const std::string refused = error_of(fill(18));
+  EXPECT_NE(refused.find("box_fill cannot fit 18 discs: at radius 0.5 they would cover 0.565 of "
+                         "the box, beyond the 0.547 at which random addition jams"),
+            std::string::npos)
+      << refused;
+  const std::string tried = error_of(fill(17));
+  EXPECT_NE(tried.find("box_fill placed only"), std::string::npos) << tried;
+  EXPECT_EQ(error_of(fill(500)).find("box_fill placed only"), std::string::npos);
+}
+
+// A scene whose discs would need more memory than the machine has is refused before any disc is
+// made, with the estimate: 200 blocks of 10^7 discs, 2 * 10^9 discs of 2 KiB, 3.7 TiB.
+TEST(Particles, AScenePastTheMachinesMemoryIsRefusedUpFront) {
+  std::string blocks;
+  for (int k = 0; k < 200; ++k) {
+    blocks += "[[particles]]\nkind='lattice'\ncount=10000000\ncolumns=1000\norigin=[0," +
+              std::to_string(20000 * k) + "]\nspacing=2\nradius=0.5\n";
+  }
+  const std::string error = error_of(scene_of(blocks));
+  EXPECT_NE(error.find("scene.toml: 2000000000 discs need about 3.7 TiB of memory (estimate: "
+                       "2.0 KiB a disc), more than this machine's"),
+            std::string::npos)
+      << error;
 }
 
 TEST(ParticleFile, ReadsXYRWithCommentsAndBlankLines) {
