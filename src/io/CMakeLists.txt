@@ -10,6 +10,7 @@ add_library(qs_io
   image.cpp
   memory.cpp
   particles.cpp
+  sample_folder.cpp
   scene_parse.cpp
   series.cpp
   toml_reader.cpp

@@ -5,7 +5,9 @@
 
 #include "analysis/runs_table.h"
 #include "io/checkpoint.h"
+#include "io/error.h"
 #include "io/image.h"
+#include "io/sample_folder.h"
 #include "io/viewer.h"
 #include "io/vtk.h"
 #include "qs/diagnostics.h"
@@ -32,8 +34,23 @@ void write_world(const fs::path& file, const World& world, const StudySpec& spec
   io::write_checkpoint(file, c);
 }
 
-World read_world(const fs::path& file) {
-  return io::restore_world(io::read_checkpoint(file));
+// A density's sample, read back and checked (sample.qsc against its summary.json).
+World read_sample(const fs::path& folder) {
+  return io::restore_world(io::read_sample_folder(folder).checkpoint);
+}
+
+// The rows of a table file the study wrote (run.row, sample.row), read back under `header`.
+// Throws (TableError, InputError) naming the file and the line when they do not parse.
+std::size_t count_rows(const fs::path& file, const std::string& header, bool runs) {
+  const std::string text = header + text::read_file(file);
+  return runs ? analysis::parse_runs_csv(text, file.string()).size()
+              : analysis::parse_samples_csv(text, file.string()).size();
+}
+
+// The densities table: its header, the one both the rows and densities.csv follow.
+std::string densities_csv_header() {
+  return text::csv_header(
+      {"sample_seed", "density_label", "volume_fraction", "particles", "removed", "stable"});
 }
 
 text::Json sample_summary(std::uint64_t seed, const prep::PrepareReport& r, double nu_min,
@@ -144,7 +161,7 @@ experiments::PenetrationResult penetrate(const World& sample,
 
 void penetration_task(const StudySpec& spec, const fs::path& out, const DensitySpec& d,
                       std::uint64_t seed, std::size_t xi, std::size_t fi, const fs::path& folder) {
-  World sample = read_world(density_folder(out, seed, d) / "sample.qsc");
+  World sample = read_sample(density_folder(out, seed, d));
   // Each run its own sweep-order stream, derived from (seed, density, position, force).
   std::uint64_t label_hash = 0;
   for (char c : d.label)
@@ -188,7 +205,7 @@ void penetration_task(const StudySpec& spec, const fs::path& out, const DensityS
 // The sample the extras of a seed use: its first density.
 World extras_sample(const StudySpec& spec, const fs::path& out, std::uint64_t seed,
                     std::uint64_t purpose, std::uint64_t index) {
-  World sample = read_world(density_folder(out, seed, spec.densities.front()) / "sample.qsc");
+  World sample = read_sample(density_folder(out, seed, spec.densities.front()));
   sample.mutable_state().rng = Rng(derive_seed(derive_seed(seed, purpose, 0), purpose, index));
   return sample;
 }
@@ -287,6 +304,34 @@ void drag_task(const StudySpec& spec, const fs::path& out, std::uint64_t seed,
   text::write_file_atomic(folder / "extras.row", rows);
 }
 
+// A sample task's outputs read back: its rows, and every density's sample folder. A folder that
+// fails is redone (sweep.h).
+bool sample_task_intact(const StudySpec& spec, std::uint64_t seed, const fs::path& out,
+                        const fs::path& folder) {
+  try {
+    if (count_rows(folder / "sample.row", analysis::samples_csv_header(), false) != 1) return false;
+    const std::vector<text::CsvRecord> rows =
+        text::read_csv(densities_csv_header() + text::read_file(folder / "densities.row"));
+    if (rows.size() != spec.densities.size() + 1) return false;
+    for (const text::CsvRecord& row : rows) {
+      if (row.fields.size() != 6) return false;
+    }
+    for (const DensitySpec& d : spec.densities)
+      io::read_sample_folder(density_folder(out, seed, d));
+    return true;
+  } catch (const std::runtime_error&) {
+    return false;
+  }
+}
+
+bool run_task_intact(const fs::path& folder) {
+  try {
+    return count_rows(folder / "run.row", analysis::runs_csv_header(), true) == 1;
+  } catch (const std::runtime_error&) {
+    return false;
+  }
+}
+
 }  // namespace
 
 fs::path extras_folder(const fs::path& out, std::uint64_t seed, const std::string& experiment) {
@@ -320,6 +365,7 @@ StudyOutcome run_study(const StudySpec& spec, const fs::path& out, const StudyOp
   sweep.rank = ranks ? ranks->rank() : 0;
   sweep.ranks = ranks ? ranks->size() : 1;
   sweep.kill_after_tasks = options.kill_after_tasks;
+  sweep.kill_rank = options.kill_rank;
   const std::uint64_t first = spec.prepare.deposition.seed;
 
   std::vector<Task> samples;
@@ -328,6 +374,9 @@ StudyOutcome run_study(const StudySpec& spec, const fs::path& out, const StudyOp
     samples.push_back({"seed_" + std::to_string(seed), sample_folder(out, seed),
                        [&spec, seed, &out](const fs::path& folder) {
                          prepare_seed_task(spec, seed, out, folder);
+                       },
+                       [&spec, seed, &out](const fs::path& folder) {
+                         return sample_task_intact(spec, seed, out, folder);
                        }});
   }
   if (options.progress) {
@@ -356,7 +405,8 @@ StudyOutcome run_study(const StudySpec& spec, const fs::path& out, const StudyOp
           runs.push_back({fs::relative(folder, out).string(), folder,
                           [&spec, &out, &d, seed, xi, fi](const fs::path& f) {
                             penetration_task(spec, out, d, seed, xi, fi, f);
-                          }});
+                          },
+                          run_task_intact});
         }
       }
     }
@@ -389,8 +439,10 @@ StudyOutcome run_study(const StudySpec& spec, const fs::path& out, const StudyOp
       const std::uint64_t seed = first + static_cast<std::uint64_t>(k);
       const fs::path folder = extras_folder(out, seed, e.name);
       const auto run = e.run;
-      extras.push_back({fs::relative(folder, out).string(), folder,
-                        [&spec, &out, seed, run](const fs::path& f) { run(spec, out, seed, f); }});
+      extras.push_back({fs::relative(folder, out).string(),
+                        folder,
+                        [&spec, &out, seed, run](const fs::path& f) { run(spec, out, seed, f); },
+                        {}});
       extra_kind.push_back(e.name);
     }
   }
@@ -411,8 +463,7 @@ StudyOutcome run_study(const StudySpec& spec, const fs::path& out, const StudyOp
     if (task_complete(t.folder)) runs_csv += text::read_file(t.folder / "run.row");
   }
   std::string samples_csv = analysis::samples_csv_header();
-  std::string densities_csv = text::csv_header(
-      {"sample_seed", "density_label", "volume_fraction", "particles", "removed", "stable"});
+  std::string densities_csv = densities_csv_header();
   for (const Task& t : samples) {
     if (!task_complete(t.folder)) continue;
     samples_csv += text::read_file(t.folder / "sample.row");

@@ -3,32 +3,33 @@
 #include <atomic>
 #include <chrono>
 #include <csignal>
-#include <fstream>
 #include <mutex>
 #include <thread>
+
+#include "text/files.h"
 
 namespace qs::study {
 namespace fs = std::filesystem;
 
+bool is_task_marker(std::string_view text) {
+  return text == task_marker_text;
+}
+
 bool task_complete(const fs::path& folder) {
+  const fs::path marker = folder / task_marker;
   std::error_code ec;
-  return fs::exists(folder / task_marker, ec);
-}
-
-namespace {
-
-void mark_complete(const fs::path& folder) {
-  const fs::path tmp = folder / (std::string(task_marker) + ".tmp");
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    out << "complete\n";
-    out.flush();
-    if (!out) throw std::runtime_error("cannot write " + tmp.string());
+  // Anything but a small regular file is not a marker (a folder, a huge file, a device).
+  if (!fs::is_regular_file(marker, ec) || fs::file_size(marker, ec) > 64 || ec) return false;
+  try {
+    return is_task_marker(text::read_file(marker));
+  } catch (const std::runtime_error&) {
+    return false;
   }
-  fs::rename(tmp, folder / task_marker);
 }
 
-}  // namespace
+bool task_done(const Task& task) {
+  return task_complete(task.folder) && (!task.intact || task.intact(task.folder));
+}
 
 SweepOutcome run_tasks(const std::vector<Task>& tasks, const SweepOptions& options) {
   SweepOutcome outcome;
@@ -37,7 +38,7 @@ SweepOutcome run_tasks(const std::vector<Task>& tasks, const SweepOptions& optio
   for (std::size_t i = 0; i < tasks.size(); ++i) {
     if (static_cast<int>(i % static_cast<std::size_t>(options.ranks)) != options.rank) continue;
     ++mine;
-    if (task_complete(tasks[i].folder)) {
+    if (task_done(tasks[i])) {
       ++outcome.found_complete;
     } else {
       todo.push_back(&tasks[i]);
@@ -59,7 +60,7 @@ SweepOutcome run_tasks(const std::vector<Task>& tasks, const SweepOptions& optio
         fs::remove_all(task.folder, ec);  // a half-written task is redone from nothing
         fs::create_directories(task.folder);
         task.run(task.folder);
-        mark_complete(task.folder);
+        text::write_file_atomic(task.folder / task_marker, task_marker_text);
       } catch (const std::exception& e) {
         failure = task.id + ": " + e.what();
       }
@@ -73,7 +74,8 @@ SweepOutcome run_tasks(const std::vector<Task>& tasks, const SweepOptions& optio
       // Wall time per completed task already reflects the parallel workers.
       progress.eta_seconds = elapsed / outcome.ran * remaining;
       if (options.progress) options.progress(progress);
-      if (options.kill_after_tasks > 0 && outcome.ran >= options.kill_after_tasks) {
+      if (options.kill_after_tasks > 0 && outcome.ran >= options.kill_after_tasks &&
+          (options.kill_rank < 0 || options.kill_rank == options.rank)) {
         std::raise(SIGKILL);  // a hard kill, as an out-of-memory killer or a lost node would
       }
     }

@@ -87,13 +87,44 @@ TEST(Sweep, RanksSplitTheTasksWithoutOverlap) {
 TEST(Sweep, AFailingTaskIsReportedAndLeftIncomplete) {
   const fs::path root = fresh_dir("fail");
   std::vector<Task> tasks(2);
-  tasks[0] = {"ok", root / "ok", [](const fs::path&) {}};
-  tasks[1] = {"bad", root / "bad", [](const fs::path&) { throw std::runtime_error("boom"); }};
+  tasks[0] = {"ok", root / "ok", [](const fs::path&) {}, {}};
+  tasks[1] = {"bad", root / "bad", [](const fs::path&) { throw std::runtime_error("boom"); }, {}};
   const SweepOutcome r = run_tasks(tasks, {});
   ASSERT_EQ(r.failures.size(), 1u);
   EXPECT_EQ(r.failures[0], "bad: boom");
   EXPECT_TRUE(task_complete(root / "ok"));
   EXPECT_FALSE(task_complete(root / "bad"));
+}
+
+// A marker is the marker's exact text; anything else (torn, garbled, a folder in its place) leaves
+// the task to be redone, as does a task whose own check finds its outputs damaged.
+TEST(Sweep, DamagedMarkersAndOutputsAreRedone) {
+  const fs::path root = fresh_dir("damaged");
+  std::atomic<int> runs{0};
+  auto tasks = counting_tasks(root, 5, runs);
+  for (Task& t : tasks) {
+    t.intact = [](const fs::path& folder) {
+      std::ifstream in(folder / "out.txt");
+      int value = -1;
+      return static_cast<bool>(in >> value) && value >= 0;
+    };
+  }
+  run_tasks(tasks, {});
+  ASSERT_EQ(runs.load(), 5);
+  std::ofstream(tasks[0].folder / task_marker, std::ios::trunc) << "complet";
+  std::ofstream(tasks[1].folder / task_marker, std::ios::trunc) << "complete\nmore";
+  fs::remove(tasks[2].folder / task_marker);
+  fs::create_directory(tasks[2].folder / task_marker);
+  std::ofstream(tasks[3].folder / "out.txt", std::ios::trunc) << "garbage";
+  for (int k = 0; k < 4; ++k)
+    EXPECT_FALSE(task_done(tasks[k])) << k;
+  EXPECT_TRUE(task_done(tasks[4]));
+  runs = 0;
+  const SweepOutcome r = run_tasks(tasks, {});
+  EXPECT_EQ(runs.load(), 4);
+  EXPECT_EQ(r.found_complete, 1);
+  for (const Task& t : tasks)
+    EXPECT_TRUE(task_done(t)) << t.id;
 }
 
 }  // namespace

@@ -22,7 +22,7 @@ class Ranks {
  private:
   int rank_ = 0;
   int size_ = 1;
-  bool owns_ = false;
+  [[maybe_unused]] bool owns_ = false;  // used only with MPI
 };
 
 }  // namespace qs::study

@@ -60,6 +60,7 @@ struct StudyOptions {
   // Phase name ("samples" or "runs") and its progress.
   std::function<void(const std::string& phase, const SweepProgress&)> progress;
   int kill_after_tasks = -1;  // testing: SIGKILL after this many tasks ran (samples and runs)
+  int kill_rank = -1;         // testing: only this rank kills itself (-1: every rank)
 };
 
 struct StudyOutcome {
