@@ -2,6 +2,7 @@
 add_library(quicksand_app
   args.cpp
   check_command.cpp
+  folder_lock.cpp
   child_process.cpp
   data_dir.cpp
   experiment_command.cpp

@@ -16,14 +16,23 @@ Args parse_args(const std::vector<std::string>& args, const std::string& command
   auto is_allowed = [&](const std::string& name) {
     return std::find(allowed.begin(), allowed.end(), name) != allowed.end();
   };
+  bool options_end = false;
   for (std::size_t i = 0; i < args.size(); ++i) {
     std::string arg = args[i];
+    if (options_end) {
+      out.positional.push_back(arg);
+      continue;
+    }
+    if (arg == "--") {
+      options_end = true;
+      continue;
+    }
     if (arg == "-h" || arg == "--help") {
       out.help = true;
       continue;
     }
     if (arg == "-q") arg = "--quiet";
-    if (arg.size() < 2 || arg[0] != '-' || arg == "--") {
+    if (arg.size() < 2 || arg[0] != '-') {
       out.positional.push_back(arg);
       continue;
     }
@@ -57,13 +66,19 @@ Args parse_args(const std::vector<std::string>& args, const std::string& command
     } else if (arg == "--out") {
       if (value.empty()) throw InputError(who + ": --out needs a folder name");
       out.out = value;
-    } else if (arg == "--kill-after-step") {
+    } else if (arg == "--kill-after-step" || arg == "--interrupt-after-step") {
       const std::optional<std::int64_t> n = qs::text::parse_int(value);
       if (!n || *n < 0) {
-        throw InputError(who + ": --kill-after-step expects a step number >= 0, got '" + value +
-                         "'");
+        throw InputError(who + ": " + arg + " expects a step number >= 0, got '" + value + "'");
       }
-      out.kill_after_step = static_cast<std::uint64_t>(*n);
+      (arg == "--kill-after-step" ? out.kill_after_step : out.interrupt_after_step) =
+          static_cast<std::uint64_t>(*n);
+    } else if (arg == "--kill-rank") {
+      const std::optional<std::int64_t> n = qs::text::parse_int(value);
+      if (!n || *n < 0 || *n > 1000000) {
+        throw InputError(who + ": --kill-rank expects a rank >= 0, got '" + value + "'");
+      }
+      out.kill_rank = static_cast<int>(*n);
     } else if (arg == "--seeds" || arg == "--jobs") {
       const std::optional<std::int64_t> n = qs::text::parse_int(value);
       if (!n || *n < 1 || *n > 100000) {
@@ -115,7 +130,16 @@ void claim_output_folder(const std::filesystem::path& folder, bool force,
   if (!fs::is_directory(folder, ec)) {
     throw InputError("--out " + folder.string() + ": exists and is not a folder");
   }
-  if (fs::is_empty(folder, ec)) return;
+  // Temporaries of an atomic write that a kill cut short (text/files.h) are not contents.
+  bool empty = true;
+  for (const fs::directory_entry& entry : fs::directory_iterator(folder)) {
+    if (entry.path().extension() == ".tmp" && entry.is_regular_file(ec)) {
+      fs::remove(entry.path(), ec);
+    } else {
+      empty = false;
+    }
+  }
+  if (empty) return;
   bool earlier_run = false;
   for (const std::string& m : markers)
     earlier_run = earlier_run || fs::exists(folder / m, ec);

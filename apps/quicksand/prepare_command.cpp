@@ -6,6 +6,9 @@
 //   fig1a.png     the maximal-density structure (bonds coloured), fig1b.png after removal
 // With --seeds K it prepares K samples (seeds seed, seed+1, ...) into DIR/seed_<s>/ and writes
 // DIR/seeds.csv and DIR/seeds.json with the ranges of the maximal and minimal volume fractions.
+// While it works, DIR/PREPARING records its inputs: the same command run again into a folder left
+// unfinished (a kill, a full disk) prepares it again from the start, and its results are the same
+// bits as an uninterrupted preparation's (docs/preparation.md).
 #include <algorithm>
 #include <atomic>
 #include <cstdio>
@@ -15,6 +18,7 @@
 
 #include "args.h"
 #include "commands.h"
+#include "folder_lock.h"
 #include "io/checkpoint.h"
 #include "io/error.h"
 #include "io/image.h"
@@ -116,6 +120,42 @@ void print_result(const SeedResult& r, bool quiet) {
                rep.stable_after_removal ? "yes" : "NO", rep.seconds_total);
 }
 
+constexpr const char* unfinished_marker = "PREPARING";
+
+// What makes a preparation's results: the file's text, the overrides and the number of seeds.
+std::string prepare_inputs(const PrepareSpec& spec, const Args& args) {
+  std::string text = "quicksand prepare\nseeds: " +
+                     (args.seeds ? std::to_string(*args.seeds) : std::string("single")) + "\n";
+  for (const std::string& set : spec.overrides)
+    text += "--set " + set + "\n";
+  return text + "file:\n" + spec.text;
+}
+
+// A folder this same preparation left unfinished is emptied, to be prepared again; any other
+// folder follows the rules of claim_output_folder.
+void claim_prepare_folder(const fs::path& out, const std::string& inputs, bool force) {
+  std::error_code ec;
+  const fs::path marker = out / unfinished_marker;
+  if (fs::is_regular_file(marker, ec)) {
+    std::string recorded;
+    try {
+      recorded = qs::text::read_file(marker);
+    } catch (const std::runtime_error&) {
+    }
+    if (recorded == inputs) {
+      for (const fs::directory_entry& entry : fs::directory_iterator(out))
+        fs::remove_all(entry.path());
+      return;
+    }
+    if (!force) {
+      throw qs::io::InputError("output folder " + out.string() +
+                               " holds an unfinished preparation of other inputs (add --force to "
+                               "replace it, or choose another --out)");
+    }
+  }
+  claim_output_folder(out, force, {"summary.json", "seeds.json", unfinished_marker});
+}
+
 // seeds.csv: one row per seed.
 std::string seeds_csv(const std::vector<SeedResult>& results) {
   std::string csv =
@@ -163,6 +203,8 @@ int prepare_command(const std::vector<std::string>& arguments) {
   PrepareSpec spec;
   Args args;
   fs::path out;
+  std::string inputs;
+  FolderLock lock;
   try {
     args = parse_args(arguments, "prepare",
                       {"--set", "--out", "--force", "--replace", "--quiet", "--seeds", "--jobs"});
@@ -177,16 +219,21 @@ int prepare_command(const std::vector<std::string>& arguments) {
     }
     spec = load_prepare_spec(args.positional[0], args.sets);
     out = args.out ? fs::path(*args.out) : fs::path("out") / spec.file.stem();
-    claim_output_folder(out, args.force, {"summary.json", "seeds.json"});
+    inputs = prepare_inputs(spec, args);
+    lock = FolderLock(out);  // before anything in it is looked at or removed
+    claim_prepare_folder(out, inputs, args.force);
   } catch (const qs::io::InputError& e) {
     print_error(e.what());
     return exit_bad_input;
   }
+  qs::text::write_file_atomic(out / unfinished_marker, inputs);
 
   const std::uint64_t first = spec.params.deposition.seed;
   const int count = args.seeds.value_or(1);
+  const auto finished = [&out] { fs::remove(out / unfinished_marker); };
   if (count == 1 && !args.seeds) {
     const SeedResult r = prepare_one(spec, first, out);
+    finished();
     print_result(r, args.quiet);
     if (!args.quiet) std::fprintf(stderr, "prepare: wrote %s\n", out.c_str());
     return r.report.stable_after_removal ? exit_ok : exit_failure;
@@ -208,23 +255,31 @@ int prepare_command(const std::vector<std::string>& arguments) {
           results[k].seed = seed;
           results[k].error = e.what();
         }
-        const std::lock_guard<std::mutex> lock(print_mutex);
-        if (!results[k].ok) {
-          print_error("seed " + std::to_string(seed) + ": " + results[k].error);
-        } else {
-          print_result(results[k], args.quiet);
-        }
+        const std::lock_guard<std::mutex> hold(print_mutex);
+        if (results[k].ok) print_result(results[k], args.quiet);
       }
     });
   }
   for (std::thread& t : workers)
     t.join();
+  // One line for the first failure: the rest (a full disk fails every seed alike) are counted.
+  int failed = 0;
+  const SeedResult* first_failure = nullptr;
   for (const SeedResult& r : results) {
-    if (!r.ok) return exit_failure;
+    if (r.ok) continue;
+    ++failed;
+    if (first_failure == nullptr) first_failure = &r;
+  }
+  if (first_failure != nullptr) {
+    print_error("seed " + std::to_string(first_failure->seed) + ": " + first_failure->error +
+                (failed > 1 ? " (and " + std::to_string(failed - 1) + " more seeds failed)" : "") +
+                "; run the same command again to prepare " + out.string() + " anew");
+    return exit_failure;
   }
   const qs::text::Json json = seeds_json(results);
   qs::text::write_file_atomic(out / "seeds.csv", seeds_csv(results));
   qs::text::write_json_file(out / "seeds.json", json);
+  finished();
   if (!args.quiet) {
     std::fprintf(stderr, "prepare: wrote %s\n%s", out.c_str(), qs::text::json_text(json).c_str());
   }

@@ -2,6 +2,7 @@
 #include "args.h"
 #include "commands.h"
 #include "experiment_run.h"
+#include "folder_lock.h"
 #include "io/error.h"
 #include "runner.h"
 
@@ -10,8 +11,10 @@ namespace quicksand {
 int resume_command(const std::vector<std::string>& arguments) {
   std::optional<RunSetup> setup;
   RunOptions options;
+  FolderLock lock;
   try {
-    const Args args = parse_args(arguments, "resume", {"--quiet", "--kill-after-step"});
+    const Args args =
+        parse_args(arguments, "resume", {"--quiet", "--kill-after-step", "--interrupt-after-step"});
     if (args.help) {
       print_command_help("resume", stdout);
       return exit_ok;
@@ -20,28 +23,34 @@ int resume_command(const std::vector<std::string>& arguments) {
       throw qs::io::InputError(
           "quicksand resume: expected one run folder (usage: quicksand resume DIR)");
     }
-    if (is_experiment_folder(args.positional[0])) {
+    const std::filesystem::path folder = args.positional[0];
+    std::error_code ec;
+    // One process per run folder; a folder that is not there has nothing to resume (below).
+    if (std::filesystem::is_directory(folder, ec)) lock = FolderLock(folder);
+    if (is_experiment_folder(folder)) {
       ExperimentOptions experiment;
       experiment.progress = detect_progress_mode(args.quiet);
       experiment.kill_after_step = args.kill_after_step;
       experiment.command_line = {"quicksand", "resume"};
       experiment.command_line.insert(experiment.command_line.end(), arguments.begin(),
                                      arguments.end());
-      return resume_experiment(args.positional[0], experiment);
+      return resume_experiment(folder, experiment);
     }
-    setup.emplace(prepare_resume(args.positional[0]));
+    setup.emplace(prepare_resume(folder));
     if (run_finished(*setup)) {
       std::printf("quicksand: %s is complete (step %llu); nothing to resume\n",
-                  setup->folder.c_str(),
+                  qs::io::InputError::one_line(setup->folder.string()).c_str(),
                   static_cast<unsigned long long>(setup->world.state().step));
       return exit_ok;
     }
     options.progress = detect_progress_mode(args.quiet);
     options.kill_after_step = args.kill_after_step;
+    options.interrupt_after_step = args.interrupt_after_step;
     options.command_line = {"quicksand", "resume"};
     options.command_line.insert(options.command_line.end(), arguments.begin(), arguments.end());
     if (options.progress != ProgressMode::quiet) {
-      std::fprintf(stderr, "quicksand: resuming %s from step %llu\n", setup->folder.c_str(),
+      std::fprintf(stderr, "quicksand: resuming %s from step %llu\n",
+                   qs::io::InputError::one_line(setup->folder.string()).c_str(),
                    static_cast<unsigned long long>(setup->world.state().step));
     }
   } catch (const qs::io::InputError& e) {

@@ -3,6 +3,7 @@
 
 #include "args.h"
 #include "commands.h"
+#include "folder_lock.h"
 #include "io/error.h"
 #include "runner.h"
 
@@ -12,10 +13,11 @@ namespace fs = std::filesystem;
 int run_command(const std::vector<std::string>& arguments) {
   std::optional<RunSetup> setup;
   RunOptions options;
+  FolderLock lock;
   try {
-    const Args args =
-        parse_args(arguments, "run",
-                   {"--set", "--out", "--force", "--replace", "--quiet", "--kill-after-step"});
+    const Args args = parse_args(arguments, "run",
+                                 {"--set", "--out", "--force", "--replace", "--quiet",
+                                  "--kill-after-step", "--interrupt-after-step"});
     if (args.help) {
       print_command_help("run", stdout);
       return exit_ok;
@@ -28,9 +30,12 @@ int run_command(const std::vector<std::string>& arguments) {
     std::optional<fs::path> out;
     if (args.out) out = fs::path(*args.out);
     setup.emplace(prepare_run(args.positional[0], args.sets, out));
+    // Locked before anything in it is looked at or removed (--force).
+    lock = FolderLock(setup->folder);
     claim_output_folder(setup->folder, args.force, {"manifest.json"});
     options.progress = detect_progress_mode(args.quiet);
     options.kill_after_step = args.kill_after_step;
+    options.interrupt_after_step = args.interrupt_after_step;
     options.command_line.push_back("quicksand");
     options.command_line.push_back("run");
     options.command_line.insert(options.command_line.end(), arguments.begin(), arguments.end());

@@ -11,6 +11,7 @@
 #include <ctime>
 #include <stdexcept>
 
+#include "commands.h"
 #include "io/build_info.h"
 #include "io/error.h"
 #include "io/image.h"
@@ -38,14 +39,24 @@ std::size_t dynamic_count(const qs::Model& model) {
   return n;
 }
 
+// The temporaries of atomic writes (text/files.h) that a kill left in the run folder.
+void remove_temporaries(const fs::path& folder) {
+  std::error_code ec;
+  for (const char* sub : {"", "frames", "images"}) {
+    std::vector<fs::path> stray;
+    for (fs::directory_iterator it(folder / sub, ec), end; !ec && it != end; it.increment(ec)) {
+      if (it->path().extension() == ".tmp") stray.push_back(it->path());
+    }
+    for (const fs::path& p : stray)
+      fs::remove(p, ec);
+  }
+}
+
 // Everything the run writes, and the totals it keeps, in one place.
 class RunOutputs {
  public:
   RunOutputs(RunSetup& setup, const RunOptions& options)
       : setup_(setup), options_(options), started_(std::chrono::steady_clock::now()) {}
-  ~RunOutputs() {
-    if (series_ != nullptr) std::fclose(series_);
-  }
   RunOutputs(const RunOutputs&) = delete;
   RunOutputs& operator=(const RunOutputs&) = delete;
 
@@ -53,8 +64,12 @@ class RunOutputs {
   void start_resumed();
   void after_step(bool last);
   void write_checkpoint();
-  // status: "running", "interrupted" or "complete" (with the final statistics).
-  void write_manifest(const std::string& status, const std::string& stop_reason);
+  // status: "running", "interrupted", "failed" (with `error`) or "complete" (with the final
+  // statistics).
+  void write_manifest(const std::string& status, const std::string& stop_reason,
+                      const std::string& error = "");
+  // The step of the checkpoint on disk; none before the first one is written.
+  std::optional<std::uint64_t> checkpoint_step() const { return checkpoint_step_; }
   double wall_seconds() const {
     return setup_.progress.wall_seconds +
            std::chrono::duration<double>(std::chrono::steady_clock::now() - started_).count();
@@ -70,25 +85,20 @@ class RunOutputs {
   RunSetup& setup_;
   const RunOptions& options_;
   std::chrono::steady_clock::time_point started_;
-  std::FILE* series_ = nullptr;
+  std::optional<qs::text::AppendFile> series_;
   std::uint64_t resumed_from_ = 0;
+  std::optional<std::uint64_t> checkpoint_step_;
   std::string started_utc_ = utc_now();
 };
 
 void RunOutputs::open_series(const char* mode) {
-  series_ = std::fopen(at(series_name).c_str(), mode);
-  if (series_ == nullptr) {
-    throw std::runtime_error("cannot open " + at(series_name).string() + ": " +
-                             std::strerror(errno));
-  }
+  series_.emplace(at(series_name), mode);
 }
 
 void RunOutputs::write_series_row() {
   const std::string row =
       qs::io::series_row(setup_.world, setup_.world.last_stats(), setup_.scene, setup_.body_index);
-  if (std::fwrite(row.data(), 1, row.size(), series_) != row.size()) {
-    throw std::runtime_error("cannot write " + at(series_name).string());
-  }
+  series_->append(row);
   setup_.progress.series_bytes += row.size();
 }
 
@@ -105,9 +115,7 @@ void RunOutputs::write_image() {
 
 void RunOutputs::write_checkpoint() {
   // The series rows before this point must be on disk before the checkpoint claims them.
-  if (std::fflush(series_) != 0 || ::fsync(fileno(series_)) != 0) {
-    throw std::runtime_error("cannot flush " + at(series_name).string());
-  }
+  series_->flush();
   qs::io::Checkpoint c = qs::io::capture_world(setup_.world);
   c.scene_file = setup_.scene.file.string();
   c.scene_text = setup_.scene_text;
@@ -117,19 +125,22 @@ void RunOutputs::write_checkpoint() {
   progress.wall_seconds = wall_seconds();
   c.run_data = encode_run_progress(progress);
   qs::io::write_checkpoint(at(checkpoint_name), c);
+  checkpoint_step_ = setup_.world.state().step;
 }
 
 void RunOutputs::start_fresh() {
+  // The manifest first: from then on the folder is recognisably this run's (--force may replace
+  // it, whatever a kill left).
+  write_manifest("running", "");
   fs::create_directories(at("frames"));
   fs::create_directories(at("images"));
   qs::text::write_file_atomic(at("scene.toml"), setup_.scene_text);
   qs::text::write_file_atomic(at("scene.resolved.toml"), setup_.scene.resolved_toml);
   const auto& view = setup_.scene.output.view;
   setup_.progress.view = view ? *view : qs::io::automatic_view(setup_.world);
-  write_manifest("running", "");
   open_series("wb");
   const std::string header = qs::io::series_header(setup_.scene);
-  std::fwrite(header.data(), 1, header.size(), series_);
+  series_->append(header);
   setup_.progress.series_bytes = header.size();
   // Step 0: the initial state.
   const qs::io::OutputSpec& o = setup_.scene.output;
@@ -141,8 +152,10 @@ void RunOutputs::start_fresh() {
 
 void RunOutputs::start_resumed() {
   resumed_from_ = setup_.world.state().step;
+  checkpoint_step_ = resumed_from_;
   const RunProgress& p = setup_.progress;
   std::error_code ec;
+  remove_temporaries(setup_.folder);
   const auto size = fs::file_size(at(series_name), ec);
   if (ec || size < p.series_bytes) {
     throw InputError(at(series_name).string() + ": shorter than the checkpoint records (" +
@@ -167,7 +180,8 @@ void RunOutputs::after_step(bool last) {
   if (due(o.checkpoint_every) || last) write_checkpoint();
 }
 
-void RunOutputs::write_manifest(const std::string& status, const std::string& stop_reason) {
+void RunOutputs::write_manifest(const std::string& status, const std::string& stop_reason,
+                                const std::string& error) {
   const bool complete = status == "complete";
   const qs::World& world = setup_.world;
   const qs::State& state = world.state();
@@ -178,6 +192,7 @@ void RunOutputs::write_manifest(const std::string& status, const std::string& st
   Json j;
   j["quicksand"] = qs::io::build_info_json();
   j["status"] = status;
+  if (!error.empty()) j["error"] = error;
   j["command"] = options_.command_line;
   j["scene_file"] = setup_.scene.file.string();
   j["overrides"] = setup_.overrides;
@@ -199,6 +214,7 @@ void RunOutputs::write_manifest(const std::string& status, const std::string& st
                   {"checkpoint", checkpoint_name},
                   {"scene", "scene.toml"},
                   {"resolved_scene", "scene.resolved.toml"}};
+  j["steps_at_sweep_cap"] = p.capped_steps;
   if (complete) {
     const double ke = qs::kinetic_energy(world.model(), state);
     const std::size_t dynamic = std::max<std::size_t>(1, dynamic_count(world.model()));
@@ -319,13 +335,67 @@ bool run_finished(const RunSetup& setup) {
   return stop.settled && setup.progress.settled_steps >= stop.settled_steps;
 }
 
-int execute_run(RunSetup& setup, const RunOptions& options) {
-  RunOutputs outputs(setup, options);
-  if (setup.resumed) {
-    outputs.start_resumed();
-  } else {
-    outputs.start_fresh();
+namespace {
+
+// "disc 17" or "body 'intruder' (disc 17)"; for a wall, "walls[2]".
+std::string name_body(const RunSetup& setup, std::uint32_t index) {
+  if ((index & qs::ContactMemory::wall_flag) != 0) {
+    return "walls[" + std::to_string(index & ~qs::ContactMemory::wall_flag) + "]";
   }
+  for (std::size_t k = 0; k < setup.body_index.size(); ++k) {
+    if (setup.body_index[k] == static_cast<int>(index)) {
+      return "body '" + setup.scene.bodies[k].name + "' (disc " + std::to_string(index) + ")";
+    }
+  }
+  return "disc " + std::to_string(index);
+}
+
+// What is left to continue from, for the end of an error message.
+std::string what_is_kept(const RunSetup& setup, const std::optional<std::uint64_t>& step) {
+  if (!step) return "no checkpoint was written yet: run it again with --force";
+  return "its last good checkpoint (step " + std::to_string(*step) + ") is kept in " +
+         (setup.folder / checkpoint_name).string();
+}
+
+// The one-line message of a numerical fault (docs/reliability.md).
+std::string describe_fault(const RunSetup& setup, const std::optional<std::uint64_t>& kept) {
+  const qs::StepStats& s = setup.world.last_stats();
+  const qs::State& state = setup.world.state();
+  char value[32];
+  std::snprintf(value, sizeof value, "%.6g", s.fault_value);
+  std::string what;
+  switch (s.fault) {
+    case qs::StepFault::non_finite:
+      what = name_body(setup, s.fault_disc) + " has a non-finite position, angle or velocity";
+      break;
+    case qs::StepFault::overlap:
+      what = name_body(setup, s.fault_disc) + " and " + name_body(setup, s.fault_other) +
+             " overlap by " + value + " (more than half the smaller radius)";
+      break;
+    case qs::StepFault::energy_growth:
+      what = "the kinetic energy grew by " + std::string(value) +
+             " more than gravity and cohesion can give an undriven world (fastest: " +
+             name_body(setup, s.fault_disc) + ")";
+      break;
+    case qs::StepFault::none:
+      break;
+  }
+  char when[96];
+  std::snprintf(when, sizeof when, "numerical fault at step %llu (t = %.6g): ",
+                static_cast<unsigned long long>(state.step), state.time);
+  return when + what + "; the run stopped, " + what_is_kept(setup, kept);
+}
+
+// "; 12 of 400 steps at the sweep cap (solver.max_sweeps = 50)", or nothing.
+std::string sweep_cap_note(const RunSetup& setup) {
+  const std::uint64_t capped = setup.progress.capped_steps;
+  if (capped == 0) return "";
+  return "; " + std::to_string(capped) + " of " + std::to_string(setup.world.state().step) +
+         " steps at the sweep cap (solver.max_sweeps = " +
+         std::to_string(setup.world.model().def.solver.max_sweeps) + ")";
+}
+
+int step_to_the_end(RunSetup& setup, const RunOptions& options, RunOutputs& outputs) {
   qs::World& world = setup.world;
   RunProgress& p = setup.progress;
   const qs::io::StopSpec& stop = setup.scene.stop;
@@ -341,6 +411,17 @@ int execute_run(RunSetup& setup, const RunOptions& options) {
     p.max_overlap = std::max(p.max_overlap, stats.max_overlap);
     p.bonds_formed += static_cast<std::uint64_t>(stats.bonds_formed);
     p.bonds_broken += static_cast<std::uint64_t>(stats.bonds_broken);
+    if (stats.fault != qs::StepFault::none) {
+      // Nothing of this step is written: the checkpoint on disk stays the last good one.
+      progress.finish();
+      const std::string message = describe_fault(setup, outputs.checkpoint_step());
+      print_error(message);
+      try {
+        outputs.write_manifest("failed", "", message);
+      } catch (const std::exception&) {
+      }
+      return exit_failure;
+    }
     const double per_grain = stats.kinetic_energy / grains;
     if (stop.settled) p.settled_steps = per_grain < stop.settled_energy ? p.settled_steps + 1 : 0;
     outputs.after_step(run_finished(setup));
@@ -349,13 +430,17 @@ int execute_run(RunSetup& setup, const RunOptions& options) {
       progress.finish();
       kill_self();
     }
+    if (options.interrupt_after_step && world.state().step == *options.interrupt_after_step) {
+      std::raise(SIGINT);  // the handler records it, as an outside Ctrl-C would
+    }
     if (caught_interrupt() != 0) {
       progress.finish();
       outputs.write_checkpoint();
       outputs.write_manifest("interrupted", "");
       std::fprintf(stderr,
                    "quicksand: interrupted at step %llu; continue with: quicksand resume %s\n",
-                   static_cast<unsigned long long>(world.state().step), setup.folder.c_str());
+                   static_cast<unsigned long long>(world.state().step),
+                   qs::io::InputError::one_line(setup.folder.string()).c_str());
       return 128 + caught_interrupt();
     }
   }
@@ -364,12 +449,42 @@ int execute_run(RunSetup& setup, const RunOptions& options) {
   outputs.write_manifest("complete", reason);
   if (options.progress != ProgressMode::quiet) {
     const qs::State& state = world.state();
-    std::printf("quicksand: %s after %llu steps (t = %.6g, %s); %zu frames, %llu images; %.1f s\n",
-                setup.folder.c_str(), static_cast<unsigned long long>(state.step), state.time,
-                reason == "settled" ? "settled" : "end of run", p.frames.size(),
-                static_cast<unsigned long long>(p.images), outputs.wall_seconds());
+    std::printf(
+        "quicksand: %s after %llu steps (t = %.6g, %s); %zu frames, %llu images%s; %.1f s\n",
+        qs::io::InputError::one_line(setup.folder.string()).c_str(),
+        static_cast<unsigned long long>(state.step), state.time,
+        reason == "settled" ? "settled" : "end of run", p.frames.size(),
+        static_cast<unsigned long long>(p.images), sweep_cap_note(setup).c_str(),
+        outputs.wall_seconds());
   }
-  return 0;
+  return exit_ok;
+}
+
+}  // namespace
+
+int execute_run(RunSetup& setup, const RunOptions& options) {
+  RunOutputs outputs(setup, options);
+  try {
+    if (setup.resumed) {
+      outputs.start_resumed();
+    } else {
+      outputs.start_fresh();
+    }
+    return step_to_the_end(setup, options, outputs);
+  } catch (const std::exception& e) {
+    // A write failed (a full disk, a folder gone read-only): the checkpoint on disk is the last
+    // one written whole; `quicksand resume` continues from it once the cause is gone.
+    print_error(std::string(e.what()) + "; the run stopped, " +
+                what_is_kept(setup, outputs.checkpoint_step()) +
+                (outputs.checkpoint_step()
+                     ? " (continue with: quicksand resume " + setup.folder.string() + ")"
+                     : ""));
+    try {
+      outputs.write_manifest("failed", "", e.what());
+    } catch (const std::exception&) {
+    }
+    return exit_failure;
+  }
 }
 
 }  // namespace quicksand

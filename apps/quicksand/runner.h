@@ -22,6 +22,9 @@ struct RunOptions {
   // Testing: after this step's outputs and checkpoint, the process kills itself with SIGKILL,
   // as an outside kill would (no final output, no manifest update).
   std::optional<std::uint64_t> kill_after_step;
+  // Testing: after this step the process sends itself SIGINT, as a Ctrl-C would at that moment
+  // (the run checkpoints and stops as interrupted).
+  std::optional<std::uint64_t> interrupt_after_step;
   std::vector<std::string> command_line;  // for the manifest
 };
 
@@ -57,7 +60,9 @@ RunSetup prepare_resume(const std::filesystem::path& folder);
 bool run_finished(const RunSetup& setup);
 
 // Creates the folder and its first outputs (fresh) or trims outputs back to the checkpoint
-// (resumed), then steps to the end. Returns the exit status.
+// (resumed), then steps to the end. Returns the exit status: 0 done, 1 a write failed or a step
+// went wrong numerically (one line on stderr; the last checkpoint is kept), 128 + signal when
+// interrupted.
 int execute_run(RunSetup& setup, const RunOptions& options);
 
 }  // namespace quicksand

@@ -14,6 +14,7 @@
 #include "child_process.h"
 #include "commands.h"
 #include "data_dir.h"
+#include "folder_lock.h"
 #include "io/error.h"
 #include "progress.h"
 #include "study_presets.h"
@@ -112,17 +113,47 @@ int write_study_report(const fs::path& out, const qs::study::StudySpec& spec, in
     print_error("the figures could not be drawn: " + plot.error);
     return exit_failure;
   }
-  if (!quiet) std::fprintf(stderr, "study: report in %s\n", (report / "index.html").c_str());
+  if (!quiet) {
+    std::fprintf(stderr, "study: report in %s\n",
+                 qs::io::InputError::one_line((report / "index.html").string()).c_str());
+  }
   return exit_ok;
 }
 
+// Testing options of a study: kill after this many tasks, on this rank only (-1: every rank).
+struct StudyKill {
+  int after_tasks = -1;
+  int rank = -1;
+};
+
 int execute_study(const qs::study::StudySpec& spec, const fs::path& out, int jobs, bool quiet,
-                  int kill_after_tasks) {
+                  StudyKill kill) {
   qs::study::Ranks ranks(nullptr, nullptr);
   qs::study::StudyOptions options;
   options.jobs = jobs;
-  options.kill_after_tasks = kill_after_tasks;
+  options.kill_after_tasks = kill.after_tasks;
+  options.kill_rank = kill.rank;
   options.ranks = &ranks;
+  // One study per folder: rank 0 holds the lock for every rank of its job, and a job that cannot
+  // have it stops on every rank.
+  FolderLock lock;
+  std::string lock_error;
+  int lock_status = exit_ok;
+  if (ranks.rank() == 0) {
+    try {
+      lock = FolderLock(out);
+    } catch (const qs::io::InputError& e) {  // in use by another study
+      lock_error = e.what();
+      lock_status = exit_bad_input;
+    } catch (const std::runtime_error& e) {  // the folder cannot be made
+      lock_error = e.what();
+      lock_status = exit_failure;
+    }
+  }
+  if (ranks.any(lock_status != exit_ok)) {
+    if (!lock_error.empty()) print_error(lock_error);
+    return lock_status != exit_ok ? lock_status : exit_failure;
+  }
   const bool talk = !quiet && ranks.rank() == 0;
   if (talk) {
     std::fprintf(
@@ -136,11 +167,16 @@ int execute_study(const qs::study::StudySpec& spec, const fs::path& out, int job
                        : "");
     };
   }
-  fs::create_directories(out);
+  make_folder(out);
   const qs::study::StudyOutcome outcome = qs::study::run_study(spec, out, options);
-  for (const std::string& f : outcome.failures)
-    print_error(f);
-  if (!outcome.failures.empty()) return exit_failure;
+  if (!outcome.failures.empty()) {
+    // One line: the first failure, the others counted (a full disk fails every task alike).
+    const std::size_t more = outcome.failures.size() - 1;
+    print_error(outcome.failures.front() +
+                (more > 0 ? " (and " + std::to_string(more) + " more tasks failed)" : "") +
+                "; run the same command again to resume " + out.string());
+    return exit_failure;
+  }
   if (ranks.rank() != 0) return exit_ok;
   if (talk && outcome.runs_found_complete > 0) {
     std::fprintf(stderr, "study: resumed: %d of %d runs were already complete\n",
@@ -160,7 +196,7 @@ int study_command(const std::vector<std::string>& arguments) {
   Args args;
   try {
     args = parse_args(arguments, "study",
-                      {"--set", "--out", "--jobs", "--quiet", "--kill-after-tasks"});
+                      {"--set", "--out", "--jobs", "--quiet", "--kill-after-tasks", "--kill-rank"});
     if (args.help) {
       print_command_help("study", stdout);
       return exit_ok;
@@ -178,7 +214,7 @@ int study_command(const std::vector<std::string>& arguments) {
   const fs::path out =
       args.out ? fs::path(*args.out) : fs::path("out") / fs::path(args.positional[0]).stem();
   return execute_study(spec, out, args.jobs.value_or(default_jobs()), args.quiet,
-                       args.kill_after_tasks.value_or(-1));
+                       {args.kill_after_tasks.value_or(-1), args.kill_rank.value_or(-1)});
 }
 
 int reproduce_command(const std::vector<std::string>& arguments) {
@@ -207,7 +243,7 @@ int reproduce_command(const std::vector<std::string>& arguments) {
     return exit_bad_input;
   }
   const fs::path out = args.out ? fs::path(*args.out) : fs::path("out") / ("reproduce_" + preset);
-  return execute_study(spec, out, args.jobs.value_or(default_jobs()), args.quiet, -1);
+  return execute_study(spec, out, args.jobs.value_or(default_jobs()), args.quiet, {});
 }
 
 }  // namespace quicksand

@@ -53,7 +53,7 @@ TEST(JsonOutputs, EveryFileTheCommandsWriteParsesStrictly) {
   // holds nulls where a hand-written writer once put "nan".
   ASSERT_EQ(
       run_quicksand("study " + std::string(QS_SOURCE_DIR) + "/tests/study/tiny_study.toml" + small +
-                        " --set study.forces=[3.0] --set study.densities=[\\\"max\\\"]"
+                        " --set study.forces=[3.0] --set study.densities=['max']"
                         " --set penetration.max_time=2 --jobs 2 -q --out " +
                         (dir / "study").string(),
                     dir)

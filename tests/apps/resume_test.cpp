@@ -100,29 +100,35 @@ TEST(Resume, KilledTwiceStillEqualsTheUninterruptedRun) {
   expect_same_folder(full / "frames", cut / "frames");
 }
 
-// Ctrl-C (SIGINT) at an arbitrary moment: the run checkpoints the step it is on and exits 130;
-// resuming gives the uninterrupted result whatever the moment was.
-TEST(Resume, InterruptedAtAnyMomentResumesExactly) {
+// Ctrl-C (SIGINT) at a chosen step: the run checkpoints the step it is on and exits 130; resuming
+// gives the uninterrupted result whichever the step was. The signal is raised by the process
+// itself after that step (--interrupt-after-step, for tests), so the test does not depend on the
+// machine's speed: the first step, one between checkpoints, one on a checkpoint, the one before
+// the last.
+TEST(Resume, InterruptedAtAChosenStepResumesExactly) {
   const fs::path dir = scratch("resume_interrupt");
   const std::string scene = example("settling_pile.toml");
-  const std::string sets = " --set stop.steps=400 --set output.image_interval=0 -q";
+  const std::string sets =
+      " --set stop.steps=400 --set output.image_interval=0 --set output.checkpoint_interval=1 -q";
   const fs::path full = dir / "full";
-  const fs::path cut = dir / "cut";
   ASSERT_EQ(run_quicksand("run " + scene + sets + " --out " + full.string(), dir).status, 0);
-  const Result interrupted = run_quicksand("run " + scene + sets + " --out " + cut.string(), dir,
-                                           "timeout --preserve-status -s INT 0.4");
-  if (interrupted.status == 130) {
-    EXPECT_NE(interrupted.err.find("interrupted at step"), std::string::npos) << interrupted.err;
+  for (const int step : {1, 137, 200, 399}) {
+    const fs::path cut = dir / ("cut_" + std::to_string(step));
+    const Result interrupted = run_quicksand("run " + scene + sets + " --interrupt-after-step " +
+                                                 std::to_string(step) + " --out " + cut.string(),
+                                             dir);
+    ASSERT_EQ(interrupted.status, 130) << step << ": " << interrupted.err;
+    EXPECT_NE(interrupted.err.find("interrupted at step " + std::to_string(step) + ";"),
+              std::string::npos)
+        << interrupted.err;
     EXPECT_NE(read_file(cut / "manifest.json").find("\"status\": \"interrupted\""),
               std::string::npos);
-    ASSERT_EQ(run_quicksand("resume " + cut.string() + " -q", dir).status, 0);
-  } else {
-    ASSERT_EQ(interrupted.status, 0) << "finished before the signal: " << interrupted.err;
+    ASSERT_EQ(run_quicksand("resume " + cut.string() + " -q", dir).status, 0) << step;
+    EXPECT_EQ(state_hash(cut), state_hash(full)) << step;
+    expect_same_file(full / "series.csv", cut / "series.csv");
+    expect_same_file(full / "series.pvd", cut / "series.pvd");
+    expect_same_folder(full / "frames", cut / "frames");
   }
-  EXPECT_EQ(state_hash(cut), state_hash(full));
-  expect_same_file(full / "series.csv", cut / "series.csv");
-  expect_same_file(full / "series.pvd", cut / "series.pvd");
-  expect_same_folder(full / "frames", cut / "frames");
 }
 
 TEST(Resume, DamagedCheckpointIsRefused) {

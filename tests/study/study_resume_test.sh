@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # A study killed mid-way and resumed ends exactly as an uninterrupted one: same runs.csv, same
-# time series, no run lost or counted twice. With a second argument (an MPI build of quicksand),
-# the same study under `mpirun -np 2` gives the same results too.
+# time series, no run lost or counted twice. With a third argument (an MPI build of quicksand),
+# the same study under `mpirun -np 2` gives the same results too, and so does one whose rank 1 is
+# killed (SIGKILL) after its first run and which is then resumed under mpirun.
 # usage: study_resume_test.sh QUICKSAND STUDY.toml [MPI_QUICKSAND]
 set -euo pipefail
 qs=$1
@@ -43,5 +44,28 @@ if [ -n "$mpi_qs" ]; then
     cmp "$work/whole/$f" "$work/mpi/$f"
   done
   echo "MPI: 2 ranks give the same runs"
+
+  # Rank 1 kills itself after its first run; mpirun ends the job. Resumed, the same runs.
+  set +e
+  timeout 600 mpirun -np 2 --oversubscribe "$mpi_qs" study "$study" --out "$work/mpi_killed" \
+    --jobs 1 -q --kill-after-tasks 1 --kill-rank 1 2>"$work/mpi_killed.log"
+  status=$?
+  set -e
+  if [ "$status" -eq 0 ] || [ "$status" -eq 124 ]; then
+    echo "FAIL: a killed rank should end the MPI job (exit $status)"; cat "$work/mpi_killed.log"
+    exit 1
+  fi
+  if [ -e "$work/mpi_killed/runs.csv" ]; then echo "FAIL: a killed MPI study wrote runs.csv"; exit 1; fi
+  done_before=$(find "$work/mpi_killed/runs" -name COMPLETE | wc -l)
+  if [ "$done_before" -lt 1 ] || [ "$done_before" -ge 4 ]; then
+    echo "FAIL: expected some but not all runs complete after the kill, found $done_before"; exit 1
+  fi
+  timeout 600 mpirun -np 2 --oversubscribe "$mpi_qs" study "$study" --out "$work/mpi_killed" \
+    --jobs 1 -q
+  cmp "$work/whole/runs.csv" "$work/mpi_killed/runs.csv"
+  for f in $(cd "$work/whole" && find runs -name series.csv | sort); do
+    cmp "$work/whole/$f" "$work/mpi_killed/$f"
+  done
+  echo "MPI: rank 1 killed after $done_before complete runs, resumed under mpirun: the same runs"
 fi
 echo "study resume: killed after 2 tasks, resumed, identical to the uninterrupted study"
