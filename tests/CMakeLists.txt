@@ -14,23 +14,27 @@ target_link_libraries(qs_engine_tests PRIVATE qs_engine GTest::gtest_main)
 target_include_directories(qs_engine_tests PRIVATE ${PROJECT_SOURCE_DIR}/src)
 gtest_discover_tests(qs_engine_tests DISCOVERY_TIMEOUT 60)
 
-add_executable(qs_experiments_tests
-  experiments/preparation_test.cpp
-  experiments/stability_test.cpp
-)
-target_link_libraries(qs_experiments_tests PRIVATE qs_experiments GTest::gtest_main)
-# One process for the whole executable: its fixtures prepare a sample once for several tests.
-add_test(NAME qs_experiments_tests COMMAND qs_experiments_tests)
+# The experiments (docs/preparation.md, docs/experiments.md), one executable per shared fixture so
+# that a failing fixture names itself: the tests that share no state run one process each (CTest
+# names each test); those that share one prepared sample run in one process, each suite apart.
+add_executable(qs_preparation_tests experiments/preparation_test.cpp)
+target_link_libraries(qs_preparation_tests PRIVATE qs_experiments GTest::gtest_main)
+gtest_discover_tests(qs_preparation_tests DISCOVERY_TIMEOUT 60)
 
-# The living-quicksand bonds and experiments (docs/experiments.md).
-add_executable(qs_living_quicksand_tests
-  experiments/bonds_test.cpp
-  experiments/analysis_test.cpp
-  experiments/penetration_test.cpp
-)
-target_link_libraries(qs_living_quicksand_tests PRIVATE qs_experiments GTest::gtest_main)
-# One process: the smoke tests share a small prepared sample and one deep penetration.
-add_test(NAME qs_living_quicksand_tests COMMAND qs_living_quicksand_tests)
+# The barely-stable sample, prepared once for its suite (PreparedSample).
+add_executable(qs_stability_tests experiments/stability_test.cpp)
+target_link_libraries(qs_stability_tests PRIVATE qs_experiments GTest::gtest_main)
+add_test(NAME qs_stability_tests COMMAND qs_stability_tests)
+
+# The living-quicksand bonds and the measurements of a run.
+add_executable(qs_bonds_tests experiments/bonds_test.cpp experiments/analysis_test.cpp)
+target_link_libraries(qs_bonds_tests PRIVATE qs_experiments GTest::gtest_main)
+gtest_discover_tests(qs_bonds_tests DISCOVERY_TIMEOUT 60)
+
+# The experiments' smoke tests: one small prepared sample and one deep penetration, shared.
+add_executable(qs_penetration_tests experiments/penetration_test.cpp)
+target_link_libraries(qs_penetration_tests PRIVATE qs_experiments GTest::gtest_main)
+add_test(NAME qs_penetration_tests COMMAND qs_penetration_tests)
 
 # The science layer against the paper's expectations (docs/fidelity.md section 6): one process, one
 # calibrated sample shared by every test.
