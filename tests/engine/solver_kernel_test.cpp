@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <chrono>
 #include <cmath>
 #include <thread>
 #include <vector>
@@ -247,6 +248,9 @@ TEST(SolverKernel, AndersonMixingIgnoresTheThreadCount) {
 }
 
 // Busy threads, one per core, for as long as the object lives: another job loading the machine.
+// Each computes for a millisecond and sleeps for one, so that the kernels' workers are
+// descheduled at ever other moments without the test taking minutes (a worker that waits at the
+// barrier behind a thread that computes without pause waits a whole time slice, every sweep).
 class CoreLoad {
  public:
   CoreLoad() {
@@ -254,8 +258,12 @@ class CoreLoad {
     for (unsigned c = 0; c < cores; ++c) {
       threads_.emplace_back([this] {
         std::uint64_t x = 1;
-        while (!stop_.load(std::memory_order_relaxed))
-          x = x * 6364136223846793005ULL + 1442695040888963407ULL;
+        while (!stop_.load(std::memory_order_relaxed)) {
+          const auto until = std::chrono::steady_clock::now() + std::chrono::milliseconds(1);
+          while (std::chrono::steady_clock::now() < until)
+            x = x * 6364136223846793005ULL + 1442695040888963407ULL;
+          std::this_thread::sleep_for(std::chrono::milliseconds(1));
+        }
         sink_.fetch_add(x, std::memory_order_relaxed);
       });
     }
@@ -283,7 +291,7 @@ TEST(SolverKernel, ThreadedKernelsAreBitIdenticalForOneToFourThreadsUnderLoad) {
     s.kernel = kernel;
     s.threads = threads;
     s.domains = 3;
-    return hash_after_cohesive_fall(s, 17, 200, 150);
+    return hash_after_cohesive_fall(s, 17, 100, 60);
   };
   for (const SolverKernel kernel : {SolverKernel::colored, SolverKernel::domains}) {
     const std::uint64_t alone = run(kernel, 1);
