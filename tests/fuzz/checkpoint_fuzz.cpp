@@ -5,31 +5,13 @@
 #include <cstdint>
 #include <string>
 
+#include "fuzz_input.h"
 #include "io/checkpoint.h"
 #include "io/error.h"
 
-namespace {
-
-void put(std::string& out, std::uint64_t v, int bytes) {
-  for (int k = 0; k < bytes; ++k)
-    out += static_cast<char>((v >> (8 * k)) & 0xffu);
-}
-
-}  // namespace
-
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  const std::string payload(reinterpret_cast<const char*>(data), size);
-  std::uint64_t h = 0xcbf29ce484222325ULL;
-  for (const char c : payload) {
-    h ^= static_cast<unsigned char>(c);
-    h *= 0x100000001b3ULL;
-  }
-  std::string file = "QSCHECK\n";
-  put(file, qs::io::checkpoint_version, 4);
-  put(file, 0, 4);
-  put(file, payload.size(), 8);
-  file += payload;
-  put(file, h, 8);
+  const std::string file =
+      qs::fuzz::checkpoint_file({reinterpret_cast<const char*>(data), size});
   try {
     const qs::io::Checkpoint c = qs::io::decode_checkpoint(file, "fuzz.qsc");
     // A decoded checkpoint re-encodes to the same bytes.

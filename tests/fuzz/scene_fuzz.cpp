@@ -8,6 +8,7 @@
 #include <string_view>
 #include <vector>
 
+#include "fuzz_input.h"
 #include "io/error.h"
 #include "io/particles.h"
 #include "io/scene.h"
@@ -19,23 +20,12 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   } catch (const qs::io::InputError&) {
   }
   // Lines starting with "--set " become overrides; the rest is the scene.
+  const qs::fuzz::DocumentWithOverrides input = qs::fuzz::split_overrides(text);
   std::vector<qs::io::Override> overrides;
-  std::string scene;
-  std::size_t at = 0;
-  while (at < text.size()) {
-    std::size_t end = text.find('\n', at);
-    if (end == std::string_view::npos) end = text.size();
-    const std::string_view line = text.substr(at, end - at);
-    if (line.starts_with("--set ")) {
-      overrides.push_back({std::string(line.substr(6))});
-    } else {
-      scene.append(line);
-      scene += '\n';
-    }
-    at = end + 1;
-  }
+  for (const std::string& o : input.overrides)
+    overrides.push_back({o});
   try {
-    const qs::io::Scene s = qs::io::parse_scene(scene, "fuzz.toml", overrides);
+    const qs::io::Scene s = qs::io::parse_scene(input.document, "fuzz.toml", overrides);
     // Make the discs only when that is cheap, so that the fuzzer explores the parser.
     std::int64_t discs = 0;
     for (const auto& b : s.particles) {
