@@ -48,6 +48,7 @@ add_subdirectory(io)
 add_subdirectory(analysis)
 add_subdirectory(study)
 add_subdirectory(apps)
+add_subdirectory(faults)
 
 # The Python module (docs/python.md) by Debian's pytest, with this build's module on the path.
 if(QS_PYTHON)

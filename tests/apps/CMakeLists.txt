@@ -11,9 +11,7 @@ target_compile_definitions(qs_apps_tests PRIVATE QS_SOURCE_DIR="${PROJECT_SOURCE
 target_link_libraries(qs_apps_tests PRIVATE qs_io GTest::gtest_main)  # io: reads frames back
 add_dependencies(qs_apps_tests quicksand)
 gtest_discover_tests(qs_apps_tests DISCOVERY_TIMEOUT 60)
-add_test(NAME HostileStudyPath
-  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/hostile_study_path_test.sh $<TARGET_FILE:quicksand>
-          ${PROJECT_SOURCE_DIR}/tests/study/tiny_study.toml)
+# Hostile path names for every command: tests/faults (faults_hostile_paths).
 
 # The experiments' runs: each test runs several penetrations, pull-outs or shears, ten times
 # slower under the sanitizers, so labelled slow (the ASan pass of .ci/run leaves them out).
