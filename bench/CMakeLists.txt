@@ -9,3 +9,7 @@ add_executable(qs_penetration_ab penetration_ab.cpp)
 target_link_libraries(qs_penetration_ab PRIVATE qs_experiments qs_io)
 add_executable(qs_hold_ab hold_ab.cpp)
 target_link_libraries(qs_hold_ab PRIVATE qs_experiments qs_io)
+# Reliability: a long hold of a settled cohesive sample, and the memory of a large run
+# (docs/reliability.md; bench/soak.sh, bench/memory.sh).
+add_executable(qs_soak soak.cpp)
+target_link_libraries(qs_soak PRIVATE qs_experiments qs_io)
