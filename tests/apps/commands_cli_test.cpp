@@ -113,7 +113,7 @@ TEST(Reproduce, ATinyPresetFromNothingToTheReport) {
   const fs::path out = dir / "quick";
   const Result r = run_quicksand(
       "reproduce --preset quick" + tiny_sample +
-          " --set study.seeds=1 --set study.forces=[3.0] --set study.densities=[\\\"max\\\"]"
+          " --set study.seeds=1 --set study.forces=[3.0] --set study.densities=['max']"
           " --set penetration.max_time=1 --set pullout.enabled=false --set shear.enabled=false"
           " --set drag.enabled=false --jobs 2 -q --out " +
           out.string(),
