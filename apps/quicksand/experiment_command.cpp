@@ -5,6 +5,7 @@
 #include "args.h"
 #include "commands.h"
 #include "experiment_run.h"
+#include "folder_lock.h"
 #include "io/error.h"
 #include "text/numbers.h"
 
@@ -19,6 +20,7 @@ int experiment_command(ExperimentKind kind, const std::vector<std::string>& argu
   const std::string name = command_name(kind);
   std::optional<ExperimentSetup> setup;
   ExperimentOptions options;
+  FolderLock lock;
   try {
     std::vector<std::string> allowed = {"--set", "--out", "--replace", "--quiet",
                                         "--kill-after-step"};
@@ -46,6 +48,7 @@ int experiment_command(ExperimentKind kind, const std::vector<std::string>& argu
     const std::filesystem::path folder =
         args.out ? std::filesystem::path(*args.out) : default_experiment_folder(source, suffix);
     setup.emplace(prepare_experiment(std::move(spec), folder));
+    lock = FolderLock(folder);  // before anything in it is looked at or removed (--replace)
     claim_output_folder(folder, args.force, {"manifest.json"});
     options.progress = detect_progress_mode(args.quiet);
     options.kill_after_step = args.kill_after_step;

@@ -9,6 +9,7 @@
 #include "io/checkpoint.h"
 #include "io/error.h"
 #include "io/image.h"
+#include "io/sample_folder.h"
 #include "io/vtk.h"
 #include "qs/experiments/prepare.h"
 #include "runner.h"
@@ -460,7 +461,8 @@ qs::World load_sample(const fs::path& folder) {
       throw InputError(name + ": not a sample folder: no " + file + hint);
     }
   }
-  const qs::io::Checkpoint c = qs::io::read_checkpoint(folder / "sample.qsc");
+  // sample.qsc checked against its summary.json: two files of one sample (io/sample_folder.h).
+  const qs::io::Checkpoint c = qs::io::read_sample_folder(folder).checkpoint;
   if (c.model.radius.empty()) throw InputError((folder / "sample.qsc").string() + ": no grains");
   return qs::io::restore_world(c);
 }
