@@ -65,7 +65,8 @@ bool print_command_help(const std::string& command, std::FILE* to) {
         "  --replace            replace an earlier run in DIR (only a folder with a manifest;\n"
         "                       --force is the same)\n"
         "  -q, --quiet          no progress display\n"
-        "  --kill-after-step N  testing: kill the process (SIGKILL) right after step N\n",
+        "  --kill-after-step N  testing: kill the process (SIGKILL) right after step N\n"
+        "  --interrupt-after-step N  testing: interrupt (SIGINT, as Ctrl-C) right after step N\n",
         to);
     return true;
   }
@@ -80,7 +81,8 @@ bool print_command_help(const std::string& command, std::FILE* to) {
         "\n"
         "options:\n"
         "  -q, --quiet          no progress display\n"
-        "  --kill-after-step N  testing: kill the process (SIGKILL) right after step N\n",
+        "  --kill-after-step N  testing: kill the process (SIGKILL) right after step N\n"
+        "  --interrupt-after-step N  testing: interrupt (SIGINT, as Ctrl-C) right after step N\n",
         to);
     return true;
   }

@@ -235,7 +235,9 @@ int prepare_command(const std::vector<std::string>& arguments) {
     const SeedResult r = prepare_one(spec, first, out);
     finished();
     print_result(r, args.quiet);
-    if (!args.quiet) std::fprintf(stderr, "prepare: wrote %s\n", out.c_str());
+    if (!args.quiet)
+      std::fprintf(stderr, "prepare: wrote %s\n",
+                   qs::io::InputError::one_line(out.string()).c_str());
     return r.report.stable_after_removal ? exit_ok : exit_failure;
   }
 
@@ -281,7 +283,9 @@ int prepare_command(const std::vector<std::string>& arguments) {
   qs::text::write_json_file(out / "seeds.json", json);
   finished();
   if (!args.quiet) {
-    std::fprintf(stderr, "prepare: wrote %s\n%s", out.c_str(), qs::text::json_text(json).c_str());
+    std::fprintf(stderr, "prepare: wrote %s\n%s",
+                 qs::io::InputError::one_line(out.string()).c_str(),
+                 qs::text::json_text(json).c_str());
   }
   return exit_ok;
 }

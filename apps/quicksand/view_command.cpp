@@ -27,8 +27,9 @@ int view_command(const std::vector<std::string>& arguments) {
     const qs::io::ViewerRun run = qs::io::read_viewer_run(folder);
     qs::text::write_file_atomic(file, qs::io::viewer_html(run));
     if (!args.quiet) {
-      std::printf("quicksand: %s: %zu frames, %zu discs; open it in a browser\n", file.c_str(),
-                  run.frames.size(), run.radius.size());
+      std::printf("quicksand: %s: %zu frames, %zu discs; open it in a browser\n",
+                  qs::io::InputError::one_line(file.string()).c_str(), run.frames.size(),
+                  run.radius.size());
     }
     return exit_ok;
   } catch (const qs::io::InputError& e) {
