@@ -16,14 +16,13 @@ namespace {
 
 // A pair overlapping by more than this fraction of its smaller radius breaks volume exclusion
 // beyond anything the method produces: the velocity-level Signorini condition (eq. 8) leaves
-// overlaps of the order of the linearised gap's error, (dt |u|)^2 / r, far below 1e-2 r in every
-// scene (bench/results/vm/ and docs/reliability.md list the largest seen).
+// overlaps of the order of the linearised gap's error, (dt |u|)^2 / r, far below this.
 constexpr double runaway_overlap_fraction = 0.5;
-// Energy growth: by the discrete energy identity of the implicit Euler step (docs/reliability.md),
+// Energy growth: by the discrete energy identity of the implicit Euler step (docs/theory.md 2.1),
 // an exact solve of an undriven step gains no more kinetic energy than the work of gravity and of
-// cohesion pulling approaching pairs. A solve stopped at its tolerance does gain some: up to 0.2 of
-// the energy in play in the examples' settling piles (docs/reliability.md). A gain beyond the
-// bound by more than the energy in play (a doubling in one step) is a fault ...
+// cohesion pulling approaching pairs. A solve stopped at its tolerance does gain some (a fraction
+// of the energy in play). A gain beyond the bound by more than the energy in play (a doubling in
+// one step) is a fault ...
 constexpr double energy_growth_fraction = 1.0;
 // ... that is also more than this fraction of the energy to lift every disc by its radius (the
 // floor that keeps a world all but at rest, with next to no energy in play, from tripping).
