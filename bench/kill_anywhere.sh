@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The kill test in full (docs/reliability.md): tests/faults/faults.py kill with 50 SIGKILLs at
-# seeded random moments for each command (run, prepare, study), every result held to the
+# seeded random moments for each command (run, prepare, penetrate, study), every result held to the
 # uninterrupted one. CI runs the same harness with a few kills a command (tests/faults). Writes
 # the summary to bench/results/$QS_MACHINE/kill_anywhere.md (default machine name: vm).
 # usage: bench/kill_anywhere.sh [KILLS] [SEED]
@@ -16,7 +16,7 @@ work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 start=$(date +%s)
 report=$(/usr/bin/python3 "$root/tests/faults/faults.py" kill --quicksand "$root/build/quicksand" \
-  --source "$root" --work "$work/kill" --kills "$kills" --seed "$seed")
+  --source "$root" --work "$work/kill" --commands run,prepare,penetrate,study --kills "$kills" --seed "$seed")
 {
   echo "# Kill anywhere: $kills SIGKILLs a command"
   echo

@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """Fault injection for the quicksand command (docs/reliability.md).
 
-usage: faults.py --quicksand BIN --source DIR --work DIR [--commands run,prepare,study]
+usage: faults.py --quicksand BIN --source DIR --work DIR [--commands run,prepare,study,...]
                  {kill,full-disk,hostile-paths,lock} [--kills N] [--seed S]
 
 Each harness runs every command of COMMANDS (or the --commands subset) the same way, so a new
@@ -113,6 +113,39 @@ def study_spec(ctx):
     ]
 
 
+def sample(ctx):
+    """A tiny prepared sample (60 grains, no search for F_c), made once: what penetrate and shear
+    read."""
+    folder = os.path.join(ctx.work, b"input_sample")
+    if not os.path.exists(os.path.join(folder, b"summary.json")):
+        status, _, err = run([ctx.qs, b"prepare",
+                              os.fsencode(os.path.join(ctx.source, "examples", "prepare.toml")),
+                              b"--set", b"deposition.grains=60", b"--set", b"deposition.width=8",
+                              b"--set", b"tuning.enabled=false", b"-q", b"--out", folder])
+        check(status == 0, "the input sample: %d %s" % (status, err))
+    return folder
+
+
+def penetration(ctx):
+    """A short penetration of the sample, made once: what pullout reads."""
+    folder = os.path.join(ctx.work, b"input_penetration")
+    if not os.path.exists(os.path.join(folder, b"summary.json")):
+        status, _, err = run(penetrate_argv(ctx, folder))
+        check(status == 0, "the input penetration: %d %s" % (status, err))
+    return folder
+
+
+def penetrate_argv(ctx, out):
+    return [ctx.qs, b"penetrate", sample(ctx), b"--force", b"3",
+            b"--set", b"penetration.max_time=0.5", b"--set", b"output.frame_interval=0.05",
+            b"--set", b"output.image_interval=0.25", b"--set", b"output.checkpoint_interval=0.1",
+            b"--out", out, b"-q", b"--replace"]
+
+
+def experiment_resumable(out):
+    return os.path.exists(os.path.join(out, b"checkpoint.qsc"))
+
+
 COMMANDS = [
     Command(
         name="run",
@@ -141,6 +174,38 @@ COMMANDS = [
         json_files=(b"summary.json",),
         # The report page records the date it was made.
         skipped=(b"index.html",),
+    ),
+    Command(
+        name="penetrate",
+        start=penetrate_argv,
+        resume=lambda ctx, out: [ctx.qs, b"resume", out, b"-q"],
+        resumable=experiment_resumable,
+        json_files=(b"manifest.json", b"summary.json"),
+        # The checkpoint banks the wall time spent so far; the run's state is held to the
+        # uninterrupted one's by the series, the frames and the summary.
+        skipped=(b"checkpoint.qsc",),
+    ),
+    Command(
+        name="pullout",
+        start=lambda ctx, out: [ctx.qs, b"pullout", penetration(ctx),
+                                b"--set", b"pullout.relax_time=1",
+                                b"--set", b"pullout.start_over_weight=20",
+                                b"--set", b"pullout.doubling_time=1",
+                                b"--out", out, b"-q", b"--replace"],
+        resume=lambda ctx, out: [ctx.qs, b"resume", out, b"-q"],
+        resumable=experiment_resumable,
+        json_files=(b"manifest.json", b"summary.json"),
+        skipped=(b"checkpoint.qsc",),
+    ),
+    Command(
+        name="shear",
+        start=lambda ctx, out: [ctx.qs, b"shear", sample(ctx), b"--depths", b"0.3,0.7",
+                                b"--set", b"shear.doubling_time=0.5",
+                                b"--out", out, b"-q", b"--replace"],
+        resume=lambda ctx, out: [ctx.qs, b"resume", out, b"-q"],
+        resumable=experiment_resumable,
+        json_files=(b"manifest.json", b"summary.json"),
+        skipped=(b"checkpoint.qsc",),
     ),
 ]
 
@@ -343,8 +408,8 @@ def harness_full_disk(ctx, commands, args):
             check("No space left on device" in line and os.fsdecode(disk.path) in line,
                   "%s, full disk: the error names no file on the full disk: %s"
                   % (command.name, line))
-            if command.name == "run":
-                check(command.resumable(out), "run, full disk: no checkpoint kept")
+            if command.name in ("run", "penetrate"):
+                check(command.resumable(out), "%s, full disk: no checkpoint kept" % command.name)
             disk.remount("size=%d" % (4 * size + (1 << 20)))
             argv = command.resume(ctx, out) if command.resumable(out) else command.start(ctx, out)
             status, _, err = run(argv)
@@ -438,9 +503,10 @@ def harness_hostile(ctx, commands, args):
     os.makedirs(sandbox)
     for command in commands:
         ref, _ = reference(ctx, command)
-        # The study takes long: every hostile part in one name (a leading dash first), and the
-        # bytes that are not UTF-8 in another.
-        names = HOSTILE if command.name != "study" else [b"-" + b"".join(HOSTILE[:5]), HOSTILE[7]]
+        # The study and the experiments take longer: every hostile part in one name (a leading
+        # dash first), and the bytes that are not UTF-8 in another.
+        names = (HOSTILE if command.name in ("run", "prepare")
+                 else [b"-" + b"".join(HOSTILE[:5]), HOSTILE[7]])
         worked = refused = 0
         cwd = os.path.join(sandbox, command.name.encode())
         os.makedirs(cwd)
@@ -488,14 +554,19 @@ def hostile_inputs(ctx, sandbox):
         check(status == 0, "run %r: %d %s" % (path, status, err))
         status, _, err = run([ctx.qs, b"resume", folder], cwd=sandbox)
         check(status == 0, "resume %r: %d %s" % (folder, status, err))
-        cases += 3
+        page = os.path.join(sandbox, b"page " + name + b".html")
+        status, _, err = run([ctx.qs, b"view", folder, b"--out", page, b"-q"], cwd=sandbox)
+        check(status == 0 and os.path.isfile(page), "view %r --out %r: %d %s"
+              % (folder, page, status, err))
+        cases += 4
     # A leading dash without "--" is an option, refused with one line.
     status, _, err = run([ctx.qs, b"run", b"-scene.toml"], cwd=sandbox)
     check(status == 2, "run -scene.toml: %d" % status)
     one_line_error(err, "run -scene.toml")
     for pwned in (b"PWNED1", b"PWNED2", b"PWNED3"):
         check(not os.path.exists(os.path.join(sandbox, pwned)), "a scene name ran as a command")
-    return "scene files, check, run and resume: %d cases with hostile names worked" % (cases + 1)
+    return ("scene files, check, run, resume and view: %d cases with hostile names worked"
+            % (cases + 1))
 
 
 # ---- lock ---------------------------------------------------------------------------------------
@@ -510,7 +581,7 @@ def harness_lock(ctx, commands, args):
         fcntl.flock(fd, fcntl.LOCK_EX)  # another process holds the folder
         try:
             argvs = [command.start(ctx, out)]
-            if command.name == "run":
+            if command.name in ("run", "penetrate", "pullout", "shear"):
                 argvs.append([ctx.qs, b"resume", out])
             for argv in argvs:
                 status, _, err = run(argv)
