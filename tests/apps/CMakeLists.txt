@@ -3,6 +3,7 @@ add_executable(qs_apps_tests
   cli_test.cpp
   commands_cli_test.cpp
   experiments_cli_test.cpp
+  faults_cli_test.cpp
   json_outputs_test.cpp
   resume_test.cpp
 )
