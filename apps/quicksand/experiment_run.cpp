@@ -157,6 +157,9 @@ class ExperimentFolder {
   OutputProgress progress;
 
   void start_fresh(const qs::World& world) {
+    // The manifest first: from then on the folder is recognisably this run's, and --replace may
+    // replace it whatever a kill left (the driver writes it again with the intruder).
+    write_manifest("running", world, -1, Json());
     fs::create_directories(at("frames"));
     fs::create_directories(at("images"));
     qs::text::write_file_atomic(at(spec_name), spec_.resolved_toml);
