@@ -8,9 +8,9 @@
 namespace qs::io {
 
 // Bytes a disc needs while a run steps, with its contacts, the solver's rows and the checkpoint
-// being written: 1.5 KiB measured on a lattice of touching discs (two contacts a disc) and 10^5
-// to 10^6 discs (bench/results/vm/memory.md), rounded up for the three or so contacts a disc of
-// a dense random packing has.
+// being written: 1.3 to 1.5 KiB measured on lattices of 10^5 and 10^6 discs with 0.3 to 1
+// contacts a disc (bench/memory.sh, bench/results/vm/memory.md), rounded up for the three or so
+// contacts a disc of a dense random packing has.
 inline constexpr std::uint64_t memory_per_disc = 2048;
 
 // Physical memory, or the control group's limit when lower (bytes).
