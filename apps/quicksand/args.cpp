@@ -150,8 +150,22 @@ void claim_output_folder(const std::filesystem::path& folder, bool force,
                           : "and holds no quicksand run: choose another --out") +
                      ")");
   }
+  empty_folder(folder, markers);
+}
+
+void empty_folder(const std::filesystem::path& folder, const std::vector<std::string>& markers) {
+  namespace fs = std::filesystem;
+  const auto is_marker = [&markers](const fs::path& p) {
+    return std::find(markers.begin(), markers.end(), p.filename().string()) != markers.end();
+  };
+  std::vector<fs::path> entries;
   for (const fs::directory_entry& entry : fs::directory_iterator(folder))
-    fs::remove_all(entry.path());
+    entries.push_back(entry.path());
+  // The markers go last: a kill part way leaves a folder that is still recognisably the command's.
+  std::stable_partition(entries.begin(), entries.end(),
+                        [&is_marker](const fs::path& p) { return !is_marker(p); });
+  for (const fs::path& p : entries)
+    fs::remove_all(p);
 }
 
 }  // namespace quicksand

@@ -40,4 +40,7 @@ Args parse_args(const std::vector<std::string>& args, const std::string& command
 void claim_output_folder(const std::filesystem::path& folder, bool force,
                          const std::vector<std::string>& markers);
 
+// Removes everything in `folder`, the files named in `markers` last.
+void empty_folder(const std::filesystem::path& folder, const std::vector<std::string>& markers);
+
 }  // namespace quicksand

@@ -159,6 +159,7 @@ class ExperimentFolder {
   void start_fresh(const qs::World& world) {
     // The manifest first: from then on the folder is recognisably this run's, and --replace may
     // replace it whatever a kill left (the driver writes it again with the intruder).
+    fs::create_directories(folder_);
     write_manifest("running", world, -1, Json());
     fs::create_directories(at("frames"));
     fs::create_directories(at("images"));

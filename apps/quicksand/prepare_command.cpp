@@ -143,8 +143,7 @@ void claim_prepare_folder(const fs::path& out, const std::string& inputs, bool f
     } catch (const std::runtime_error&) {
     }
     if (recorded == inputs) {
-      for (const fs::directory_entry& entry : fs::directory_iterator(out))
-        fs::remove_all(entry.path());
+      empty_folder(out, {unfinished_marker});  // the marker last: it is written again at once
       return;
     }
     if (!force) {
