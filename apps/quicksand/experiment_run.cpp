@@ -209,15 +209,16 @@ class ExperimentFolder {
     while (progress.next_checkpoint <= world.state().time)
       progress.next_checkpoint += spec_.output.checkpoint_interval;
     qs::text::write_file_atomic(at(series_name), series);
-    qs::io::Checkpoint c = qs::io::capture_world(world);
-    c.model.def.solver = solver;
+    qs::ModelInputs model = world.inputs();
+    model.def.solver = solver;
+    qs::io::Checkpoint c;
     c.scene_file = spec_.source.string();
     c.scene_text = spec_.text;
     c.overrides = spec_.overrides;
     OutputProgress saved = progress;
     saved.wall_seconds = wall_seconds();
     c.run_data = join_run_data(saved, experiment);
-    qs::io::write_checkpoint(at(checkpoint_name), c);
+    qs::io::write_checkpoint(at(checkpoint_name), c, model, world.state());
   }
 
   void write_results(const std::string& series, const Json& summary) {

@@ -71,11 +71,11 @@ qs::text::Json summary_json(const PrepareSpec& spec, const SeedResult& r) {
 }
 
 void write_sample(const fs::path& dir, const PrepareSpec& spec, const qs::World& world) {
-  qs::io::Checkpoint c = qs::io::capture_world(world);
+  qs::io::Checkpoint c;
   c.scene_file = spec.file.string();
   c.scene_text = spec.text;
   c.overrides = spec.overrides;
-  qs::io::write_checkpoint(dir / "sample.qsc", c);
+  qs::io::write_checkpoint(dir / "sample.qsc", c, world.inputs(), world.state());
 }
 
 void write_picture(const fs::path& path, const qs::World& world,

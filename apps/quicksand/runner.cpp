@@ -116,7 +116,7 @@ void RunOutputs::write_image() {
 void RunOutputs::write_checkpoint() {
   // The series rows before this point must be on disk before the checkpoint claims them.
   series_->flush();
-  qs::io::Checkpoint c = qs::io::capture_world(setup_.world);
+  qs::io::Checkpoint c;
   c.scene_file = setup_.scene.file.string();
   c.scene_text = setup_.scene_text;
   c.overrides = setup_.overrides;
@@ -124,7 +124,7 @@ void RunOutputs::write_checkpoint() {
   RunProgress progress = setup_.progress;
   progress.wall_seconds = wall_seconds();
   c.run_data = encode_run_progress(progress);
-  qs::io::write_checkpoint(at(checkpoint_name), c);
+  qs::io::write_checkpoint(at(checkpoint_name), c, setup_.world.inputs(), setup_.world.state());
   checkpoint_step_ = setup_.world.state().step;
 }
 

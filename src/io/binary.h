@@ -6,6 +6,7 @@
 
 #include <bit>
 #include <cstdint>
+#include <functional>
 #include <limits>
 #include <string>
 #include <string_view>
@@ -25,12 +26,28 @@ class Encoder {
     e.counting_ = true;
     return e;
   }
+  // An encoder that hands its bytes to `sink` whenever about `chunk` of them are held, so that a
+  // large state is written without being held whole; flush() hands the rest.
+  static Encoder streaming(std::function<void(std::string_view)> sink,
+                           std::size_t chunk = std::size_t{1} << 20) {
+    Encoder e;
+    e.sink_ = std::move(sink);
+    e.chunk_ = chunk;
+    e.out.reserve(chunk + 64);
+    return e;
+  }
+  // The bytes held or counted (a streaming encoder: since its last flush).
   std::size_t size() const { return counting_ ? counted_ : out.size(); }
+  void flush() {
+    if (sink_ && !out.empty()) sink_(out);
+    out.clear();
+  }
   void u8(std::uint8_t v) {
     if (counting_) {
       ++counted_;
     } else {
       out += static_cast<char>(v);
+      if (sink_ && out.size() >= chunk_) flush();
     }
   }
   void u32(std::uint32_t v) {
@@ -49,8 +66,15 @@ class Encoder {
   }
   void str(std::string_view s) {
     u64(s.size());
+    bytes(s);
+  }
+  // Raw bytes, without a count.
+  void bytes(std::string_view s) {
     if (counting_) {
       counted_ += s.size();
+    } else if (sink_ && out.size() + s.size() >= chunk_) {
+      flush();
+      sink_(s);
     } else {
       out.append(s);
     }
@@ -59,6 +83,8 @@ class Encoder {
  private:
   bool counting_ = false;
   std::size_t counted_ = 0;
+  std::function<void(std::string_view)> sink_;
+  std::size_t chunk_ = 0;
 };
 
 class Decoder {

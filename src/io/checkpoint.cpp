@@ -19,8 +19,10 @@ constexpr std::size_t header_size = 24;  // magic, version, reserved, payload le
 constexpr std::size_t trailer_size = 8;  // checksum
 constexpr std::uint32_t oldest_version = 1;
 
-std::uint64_t fnv1a(std::string_view bytes) {
-  std::uint64_t h = 0xcbf29ce484222325ULL;
+constexpr std::uint64_t fnv1a_start = 0xcbf29ce484222325ULL;
+
+// FNV-1a of `bytes`, continued from `h` (the hash of what came before them).
+std::uint64_t fnv1a(std::string_view bytes, std::uint64_t h = fnv1a_start) {
   for (const char c : bytes) {
     h ^= static_cast<unsigned char>(c);
     h *= 0x100000001b3ULL;
@@ -88,18 +90,19 @@ void for_each_disc_input(M& m, F&& f) {
   f("can_bond", m.can_bond);
 }
 
-// The payload in order, up to the command's run data (the rest).
-template <class C, class F>
+// The payload in order, up to the command's run data (the rest): the command's parts of `c`,
+// then `model` and `state` (those of `c` when reading; the world's own when writing one).
+template <class C, class M, class S, class F>
 requires std::same_as<std::remove_const_t<C>, Checkpoint>
-void for_each_part(C& c, std::uint32_t version, F&& f) {
+void for_each_part(C& c, M& model, S& state, std::uint32_t version, F&& f) {
   f("scene file", c.scene_file);
   f("scene text", c.scene_text);
   f("overrides", c.overrides);
-  for_each_setting(c.model.def, version, f);
-  f("walls", c.model.walls);
-  for_each_disc_input(c.model, f);
+  for_each_setting(model.def, version, f);
+  f("walls", model.walls);
+  for_each_disc_input(model, f);
   f("body index", c.body_index);
-  for_each_field(c.state, f);
+  for_each_field(state, f);
 }
 
 // ---- How each type is written and read --------------------------------------------------------
@@ -280,24 +283,42 @@ bool same_settings(const WorldDef& def, const Checkpoint& c) {
   return encoded_settings(def, c.version) == encoded_settings(c.model.def, c.version);
 }
 
-std::string encode_checkpoint(const Checkpoint& c) {
-  // Counted first, then written once into a buffer of exactly its size: a large state is never
-  // held twice, nor in a buffer grown by doubling (docs/reliability.md, "Memory").
-  Encoder count = Encoder::counting();
-  for_each_part(c, checkpoint_version,
-                [&count](const char*, const auto& part) { put(count, part); });
-  const std::size_t payload = count.size() + c.run_data.size();
+namespace {
 
-  Encoder file;
-  file.out.reserve(header_size + payload + trailer_size);
-  file.out.append(magic, sizeof magic);
-  file.u32(checkpoint_version);
-  file.u32(0);
-  file.u64(payload);
-  for_each_part(c, checkpoint_version, [&file](const char*, const auto& part) { put(file, part); });
-  file.out += c.run_data;
-  file.u64(fnv1a(std::string_view(file.out).substr(header_size)));
-  return std::move(file.out);
+// The whole file, handed to `write` in pieces: the header (with the payload's length, counted
+// first), the payload streamed through its checksum, the checksum.
+void encode_to(const Checkpoint& c, const ModelInputs& model, const State& state,
+               const text::ByteSink& write) {
+  Encoder count = Encoder::counting();
+  for_each_part(c, model, state, checkpoint_version,
+                [&count](const char*, const auto& part) { put(count, part); });
+  Encoder head;
+  head.bytes(std::string_view(magic, sizeof magic));
+  head.u32(checkpoint_version);
+  head.u32(0);
+  head.u64(count.size() + c.run_data.size());
+  write(head.out);
+
+  std::uint64_t checksum = fnv1a_start;
+  Encoder payload = Encoder::streaming([&](std::string_view piece) {
+    checksum = fnv1a(piece, checksum);
+    write(piece);
+  });
+  for_each_part(c, model, state, checkpoint_version,
+                [&payload](const char*, const auto& part) { put(payload, part); });
+  payload.bytes(c.run_data);
+  payload.flush();
+  Encoder trailer;
+  trailer.u64(checksum);
+  write(trailer.out);
+}
+
+}  // namespace
+
+std::string encode_checkpoint(const Checkpoint& c) {
+  std::string file;
+  encode_to(c, c.model, c.state, [&file](std::string_view piece) { file.append(piece); });
+  return file;
 }
 
 Checkpoint decode_checkpoint(std::string_view bytes, const std::string& name) {
@@ -323,14 +344,21 @@ Checkpoint decode_checkpoint(std::string_view bytes, const std::string& name) {
   Decoder in(payload, name);
   Checkpoint c;
   c.version = version;
-  for_each_part(c, version, [&in](const char* part, auto& value) { get(in, value, part); });
+  for_each_part(c, c.model, c.state, version,
+                [&in](const char* part, auto& value) { get(in, value, part); });
   c.run_data = in.rest();
   check_consistency(c, in);
   return c;
 }
 
 void write_checkpoint(const std::filesystem::path& path, const Checkpoint& checkpoint) {
-  text::write_file_atomic(path, encode_checkpoint(checkpoint));
+  write_checkpoint(path, checkpoint, checkpoint.model, checkpoint.state);
+}
+
+void write_checkpoint(const std::filesystem::path& path, const Checkpoint& rest,
+                      const ModelInputs& model, const State& state) {
+  text::write_file_atomic(
+      path, [&](const text::ByteSink& write) { encode_to(rest, model, state, write); });
 }
 
 Checkpoint read_checkpoint(const std::filesystem::path& path) {

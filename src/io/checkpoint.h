@@ -46,6 +46,12 @@ std::string encode_checkpoint(const Checkpoint& checkpoint);
 Checkpoint decode_checkpoint(std::string_view bytes, const std::string& name);
 
 void write_checkpoint(const std::filesystem::path& path, const Checkpoint& checkpoint);
+// The checkpoint of `model` and `state` with the command's parts of `rest` (its scene,
+// overrides, body index and run data; its own model and state are not read), streamed to the
+// file from where they lie: a world's state is written without a copy of it, nor of the file,
+// ever being held (docs/reliability.md, "Memory").
+void write_checkpoint(const std::filesystem::path& path, const Checkpoint& rest,
+                      const ModelInputs& model, const State& state);
 Checkpoint read_checkpoint(const std::filesystem::path& path);
 
 }  // namespace qs::io

@@ -27,11 +27,11 @@ std::string force_label(double f) {
 }
 
 void write_world(const fs::path& file, const World& world, const StudySpec& spec) {
-  io::Checkpoint c = io::capture_world(world);
+  io::Checkpoint c;
   c.scene_file = spec.source_name;
   c.scene_text = spec.source_text;
   c.overrides = spec.overrides;
-  io::write_checkpoint(file, c);
+  io::write_checkpoint(file, c, world.inputs(), world.state());
 }
 
 // A density's sample, read back and checked (sample.qsc against its summary.json).

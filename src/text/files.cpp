@@ -35,18 +35,33 @@ bool write_all(int fd, std::string_view bytes) {
 }  // namespace
 
 void write_file_atomic(const std::filesystem::path& path, std::string_view bytes) {
+  write_file_atomic(path, [bytes](const ByteSink& write) { write(bytes); });
+}
+
+void write_file_atomic(const std::filesystem::path& path,
+                       const std::function<void(const ByteSink&)>& produce) {
   const std::filesystem::path temp = path.string() + ".tmp";
   const int fd = ::open(temp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
   if (fd < 0) fail(path, "write", errno);
   // On any failure: the temporary goes, the old file stays as it was.
-  auto give_up = [&](const char* what) {
-    const int error = errno;
+  auto give_up = [&](int error) {
     ::close(fd);
     ::unlink(temp.c_str());
-    fail(path, what, error);
+    fail(path, "write", error);
   };
-  if (!write_all(fd, bytes)) give_up("write");
-  if (::fsync(fd) != 0) give_up("write");
+  int write_error = 0;  // the first failed write's errno; later pieces are dropped
+  const ByteSink sink = [&](std::string_view piece) {
+    if (write_error == 0 && !write_all(fd, piece)) write_error = errno;
+  };
+  try {
+    produce(sink);
+  } catch (...) {
+    ::close(fd);
+    ::unlink(temp.c_str());
+    throw;
+  }
+  if (write_error != 0) give_up(write_error);
+  if (::fsync(fd) != 0) give_up(errno);
   if (::close(fd) != 0) {
     const int error = errno;
     ::unlink(temp.c_str());

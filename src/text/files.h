@@ -7,6 +7,7 @@
 
 #include <cstdio>
 #include <filesystem>
+#include <functional>
 #include <string>
 #include <string_view>
 
@@ -15,6 +16,14 @@ namespace qs::text {
 // Throws std::runtime_error "cannot write PATH: REASON" (the target's path and the system's
 // reason) on failure.
 void write_file_atomic(const std::filesystem::path& path, std::string_view bytes);
+
+// Receives the bytes of a file in order, in pieces of any size.
+using ByteSink = std::function<void(std::string_view)>;
+// The same for a file made piece by piece: `produce` hands every byte to the sink it is given,
+// so a large file is never held whole in memory. A write that fails is reported (as above) once
+// `produce` returns; an exception from `produce` removes the temporary and passes on.
+void write_file_atomic(const std::filesystem::path& path,
+                       const std::function<void(const ByteSink&)>& produce);
 
 // The whole file as bytes. Throws std::runtime_error "PATH: cannot read: REASON" on failure (a
 // folder, a missing file, a read error).

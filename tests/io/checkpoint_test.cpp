@@ -1,6 +1,9 @@
 // Checkpoints: a bit-exact round trip, identical continuation, and rejection of damaged files.
 #include <gtest/gtest.h>
 
+#include <filesystem>
+
+#include "io/binary.h"
 #include "io/checkpoint.h"
 #include "io/error.h"
 #include "world_fixture.h"
@@ -33,6 +36,45 @@ TEST(Checkpoint, RoundTripIsBitExact) {
   EXPECT_EQ(back.version, checkpoint_version);
   EXPECT_TRUE(same_settings(world.model().def, back));
   EXPECT_EQ(encode_checkpoint(back), encode_checkpoint(c));
+}
+
+// The file streamed from a world's own model and state is the encoded checkpoint of its copy,
+// byte for byte; and a streaming encoder gives a plain one's bytes whatever its piece size.
+TEST(Checkpoint, StreamedFromTheWorldEqualsTheEncodedCopy) {
+  const Scene scene = test::make_scene();
+  const World world = test::make_world(scene, 120);
+  const Checkpoint c = sample_checkpoint(world);
+  Checkpoint rest = c;
+  rest.model = {};
+  rest.state = {};
+  const std::filesystem::path file =
+      std::filesystem::path(testing::TempDir()) / "qs_checkpoint_streamed.qsc";
+  write_checkpoint(file, rest, world.inputs(), world.state());
+  const std::string written = read_text_file(file);
+  EXPECT_EQ(written, encode_checkpoint(c));
+  EXPECT_TRUE(decode_checkpoint(written, "streamed").state == world.state());
+  std::filesystem::remove(file);
+
+  for (const std::size_t chunk : {1, 7, 64}) {
+    std::string pieces;
+    int calls = 0;
+    Encoder streamed = Encoder::streaming(
+        [&](std::string_view piece) {
+          pieces.append(piece);
+          ++calls;
+        },
+        chunk);
+    Encoder plain;
+    for (Encoder* e : {&streamed, &plain}) {
+      e->u32(0xdeadbeef);
+      e->str("a string longer than a piece");
+      e->f64(-1.5);
+      e->bytes("raw");
+    }
+    streamed.flush();
+    EXPECT_EQ(pieces, plain.out) << "chunk " << chunk;
+    EXPECT_GT(calls, chunk < 64 ? 4 : 0) << "chunk " << chunk;
+  }
 }
 
 // Every solver setting is stored: the restored World is the captured one, kernel included.

@@ -32,6 +32,30 @@ TEST(Files, AtomicWriteReplacesTheFileAndLeavesNoTemporary) {
   EXPECT_THROW(write_file_atomic(dir / "no" / "such" / "folder.txt", "x"), std::runtime_error);
 }
 
+// A file made piece by piece is the pieces in order; a producer that fails leaves the old file
+// and no temporary.
+TEST(Files, StreamedAtomicWriteIsThePiecesOrNothing) {
+  const fs::path dir = scratch("streamed");
+  write_file_atomic(dir / "a.txt", "old");
+  write_file_atomic(dir / "a.txt", [](const ByteSink& write) {
+    write("one ");
+    write("");
+    write(std::string("two\0", 4));
+  });
+  EXPECT_EQ(read_file(dir / "a.txt"), std::string("one two\0", 8));
+  EXPECT_THROW(write_file_atomic(dir / "a.txt",
+                                 [](const ByteSink& write) {
+                                   write("half");
+                                   throw std::runtime_error("the producer fails");
+                                 }),
+               std::runtime_error);
+  EXPECT_EQ(read_file(dir / "a.txt"), std::string("one two\0", 8));
+  std::size_t entries = 0;
+  for ([[maybe_unused]] const auto& e : fs::directory_iterator(dir))
+    ++entries;
+  EXPECT_EQ(entries, 1u);
+}
+
 TEST(Files, ReadNamesTheFileAndTheReason) {
   const fs::path dir = scratch("read");
   for (const fs::path& p : {dir / "missing.txt", dir}) {
