@@ -12,30 +12,34 @@ void update_contact_memory(const Model& model, State& state, StepScratch& scratc
   const WorldDef& def = model.def;
   const double dt = def.solver.dt;
   const bool bonded_mode = def.cohesion == CohesionMode::bonded;
-  for (std::size_t k = 0; k < scratch.rows.size(); ++k) {
-    const ContactRow& row = scratch.rows[k];
-    ContactMemory& mem = scratch.next_memory[k];
+  clear_for(state.contacts, scratch.rows.size());
+  for (const ContactRow& row : scratch.rows) {
+    ContactMemory mem;
+    mem.a = row.a;
+    mem.b = row.pair_b;
     mem.normal_force = row.rn;
     mem.tangential_force = row.rt;
     mem.rolling_torque = row.m;
+    mem.bonded = row.bonded;
     const BodyVelocity& va = scratch.velocity[row.a];
     const BodyVelocity& vb = scratch.velocity[row.b];
     const double gap_end = row.gap + dt * dot(vb.v - va.v, row.n);
     const bool closed = is_active(row) || gap_end <= 0.0;
-    mem.closed_time = closed ? mem.closed_time + dt : 0.0;
-    if (!bonded_mode) continue;
-    if (mem.bonded && gap_end > def.material.cohesion_range) {
-      mem.bonded = 0;
-      mem.closed_time = 0.0;
-      ++stats.bonds_broken;
+    mem.closed_time = closed ? row.closed_time + dt : 0.0;
+    if (bonded_mode) {
+      if (mem.bonded && gap_end > def.material.cohesion_range) {
+        mem.bonded = 0;
+        mem.closed_time = 0.0;
+        ++stats.bonds_broken;
+      }
+      if (!mem.bonded && can_bond(model, mem.a, mem.b) && closed &&
+          mem.closed_time >= def.bond_time) {
+        mem.bonded = 1;
+        ++stats.bonds_formed;
+      }
     }
-    if (!mem.bonded && can_bond(model, mem.a, mem.b) && closed &&
-        mem.closed_time >= def.bond_time) {
-      mem.bonded = 1;
-      ++stats.bonds_formed;
-    }
+    state.contacts.push_back(mem);
   }
-  state.contacts.swap(scratch.next_memory);
 }
 
 }  // namespace qs::detail

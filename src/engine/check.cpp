@@ -116,8 +116,8 @@ void check_energy(const Model& model, const State& state, const StepScratch& scr
   }
   double cohesion_work = 0.0;  // sum dt (b F_c) max(0, -u_n): the pull on approaching pairs
   for (const ContactRow& row : scratch.rows) {
-    if (row.lower < 0.0) {
-      cohesion_work += dt * -row.lower * std::max(0.0, -normal_velocity(row, scratch.velocity));
+    if (lower_bound(row) < 0.0) {
+      cohesion_work += dt * row.shift * std::max(0.0, -normal_velocity(row, scratch.velocity));
     }
   }
   // Gravity's work counts where it is a gain (discs falling); discs lifted by their contacts are

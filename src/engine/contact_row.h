@@ -2,7 +2,9 @@
 // engine: World::solved_contact shows what the other layers need of it.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
+#include <vector>
 
 #include "qs/vec2.h"
 
@@ -31,18 +33,38 @@ struct ContactRow {
   double kn = 0.0;
   double kt = 0.0;
   double kr = 0.0;
-  double lower = 0.0;          // lower bound of R_n: -b F_c (force)
-  double shift = 0.0;          // b F_c, added to R_n in the friction thresholds (force)
+  double shift = 0.0;  // b F_c: R_n >= -shift (lower_bound), added to R_n in the thresholds (force)
   double rolling_arm = 0.0;    // mu_r l_r (length), eq. (11)
   double rolling_shift = 0.0;  // added to R_n in the rolling threshold: b F_c (1 + beta bonded)
   double rn = 0.0;             // R_n (force)
   double rt = 0.0;             // R_t (force)
   double m = 0.0;              // rolling torque M (force length)
+  // The pair's memory from the last step that the forces above do not hold (ContactMemory): the
+  // time closed, the bond, and b as the memory names it (a disc, or wall_flag | wall index).
+  double closed_time = 0.0;  // time
+  std::uint32_t pair_b = 0;
+  std::uint8_t bonded = 0;
 };
 
+// Empties a scratch buffer that is about to be refilled with up to `n` items. One that must
+// grow is released before the larger one is taken, with an eighth to spare, so that the old and
+// the new buffer are never held together and a slowly growing count does not reallocate every
+// step (docs/reliability.md, "Memory").
+template <class T>
+void clear_for(std::vector<T>& buffer, std::size_t n) {
+  buffer.clear();
+  if (buffer.capacity() >= n) return;
+  std::vector<T>().swap(buffer);
+  buffer.reserve(n + n / 8);
+}
+
+// The lower bound of R_n, -b F_c (eq. 9), in force.
+inline double lower_bound(const ContactRow& row) {
+  return -row.shift;
+}
 // R_n above its lower bound: the contact carries load (SolvedContact::active, StepStats::closed).
 inline bool is_active(const ContactRow& row) {
-  return row.rn > row.lower;
+  return row.rn > lower_bound(row);
 }
 
 }  // namespace qs

@@ -31,8 +31,7 @@ void find_candidate_pairs(const Model& model, const State& state, StepScratch& s
 }
 
 // Contact rows: geometry, effective masses, bounds; memory carried over by key.
-void build_contact_rows(const Model& model, const State& state, StepScratch& scratch,
-                        StepStats& stats) {
+void build_contact_rows(const Model& model, State& state, StepScratch& scratch, StepStats& stats) {
   const WorldDef& def = model.def;
   const double dt = def.solver.dt;
   const auto static_slot = static_cast<std::uint32_t>(model.disc_count());
@@ -47,10 +46,12 @@ void build_contact_rows(const Model& model, const State& state, StepScratch& scr
                : 0.0;
   };
   std::vector<ContactRow>& rows = scratch.rows;
-  rows.clear();
-  scratch.next_memory.clear();
+  clear_for(rows, scratch.candidates.size());
   std::size_t old = 0;
-  const std::vector<ContactMemory>& memory = state.contacts;
+  // The last step's memory, merged into the rows by key and then released: the rows hold it
+  // until update_contact_memory writes the new one (docs/reliability.md, "Memory").
+  std::vector<ContactMemory> memory;
+  memory.swap(state.contacts);
   double overlap_sum = 0.0;
   int overlap_count = 0;
   for (const CandidatePair& pair : scratch.candidates) {
@@ -82,7 +83,6 @@ void build_contact_rows(const Model& model, const State& state, StepScratch& scr
                           row.gap < material.cohesion_range &&
                           (def.cohesion == CohesionMode::all_in_range || mem.bonded);
     row.shift = cohesive ? material.cohesion_force : 0.0;
-    row.lower = -row.shift;
     const double r_red = wall ? row.ra : row.ra * row.rb / (row.ra + row.rb);
     const double arm = material.rolling_length > 0.0 ? material.rolling_length : r_red;
     row.rolling_arm = material.rolling_friction * arm;
@@ -91,6 +91,9 @@ void build_contact_rows(const Model& model, const State& state, StepScratch& scr
     row.rn = mem.normal_force;
     row.rt = mem.tangential_force;
     row.m = mem.rolling_torque;
+    row.closed_time = mem.closed_time;
+    row.pair_b = mem.b;
+    row.bonded = mem.bonded;
     if (row.gap < 0.0) {
       stats.max_overlap = std::max(stats.max_overlap, -row.gap);
       overlap_sum -= row.gap;
@@ -98,7 +101,6 @@ void build_contact_rows(const Model& model, const State& state, StepScratch& scr
     }
     stats.cohesive += cohesive ? 1 : 0;
     rows.push_back(row);
-    scratch.next_memory.push_back(mem);
   }
   stats.mean_overlap = overlap_count > 0 ? overlap_sum / overlap_count : 0.0;
   stats.candidates = static_cast<int>(rows.size());

@@ -11,10 +11,16 @@ Workspace& workspace() {
 void pack(std::span<const ContactRow> rows, std::span<const BodyVelocity> velocity,
           std::span<const std::uint32_t> map, bool rolling, Workspace& ws) {
   const std::size_t discs = velocity.size() - 1;  // the last slot is the shared static one
+  clear_for(ws.rows, rows.size());
   ws.rows.resize(rows.size());
-  if (rolling) ws.rolling.resize(rows.size());
-  ws.bodies.clear();
-  ws.bodies.reserve(discs + 2 * rows.size());
+  if (rolling) {
+    clear_for(ws.rolling, rows.size());
+    ws.rolling.resize(rows.size());
+  }
+  std::size_t private_slots = 0;  // the infinite-mass sides, each of which gets a slot
+  for (const ContactRow& r : rows)
+    private_slots += (r.wa == 0.0 && r.ia == 0.0) + (r.wb == 0.0 && r.ib == 0.0);
+  clear_for(ws.bodies, discs + private_slots);
   for (std::size_t i = 0; i < discs; ++i)
     ws.bodies.push_back({velocity[i].v.x, velocity[i].v.y, velocity[i].w, 0.0});
   auto slot = [&](std::uint32_t body, double w, double i) -> std::uint32_t {

@@ -2,7 +2,7 @@
 // the one row visit they share. The single-row update is that of solver.cpp, eqs. (8)-(11), with
 // the same floating-point operations in the same order (so with omega = 1 and the reference's
 // order it gives the reference's numbers); what differs:
-//  - a 128-byte row (two cache lines, aligned) instead of the 160-byte ContactRow, with the
+//  - a 128-byte row (two cache lines, aligned) instead of the 176-byte ContactRow, with the
 //    rolling data in a side array touched only when mu_r > 0;
 //  - 32-byte aligned body slots, so one body is one cache line;
 //  - a row whose forces are zero, that is not cohesive and whose predicted gap stays open

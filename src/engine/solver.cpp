@@ -32,7 +32,7 @@ inline void solve_row(ContactRow& row, double friction, std::span<BodyVelocity> 
 
   // Normal, eq. (8)-(9): R_n* closes the predicted gap exactly; the lower bound is -b F_c.
   const double vn = dot(dv, row.n);
-  const double rn = std::max(row.rn - row.kn * (row.bias + vn), row.lower);
+  const double rn = std::max(row.rn - row.kn * (row.bias + vn), lower_bound(row));
   const double dn = rn - row.rn;
 
   // Tangential, eq. (10): sticking trial, clipped to the cone mu (R_n + b F_c). The normal

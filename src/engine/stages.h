@@ -23,10 +23,9 @@ namespace qs::detail {
 struct StepScratch {
   std::vector<CandidatePair> candidates;  // sorted by (a, b)
   CellList cells;
-  std::vector<ContactRow> rows;            // one per candidate of finite total mass
-  std::vector<ContactMemory> next_memory;  // aligned with rows; becomes State::contacts
-  std::vector<BodyVelocity> velocity;      // (discs + 1): the last slot is the walls' static one
-  std::vector<std::uint32_t> order;        // the reference kernel's visiting order
+  std::vector<ContactRow> rows;        // one per candidate of finite total mass
+  std::vector<BodyVelocity> velocity;  // (discs + 1): the last slot is the walls' static one
+  std::vector<std::uint32_t> order;    // the reference kernel's visiting order
 };
 
 // Whether a pair may carry a bond: both its discs may (a wall always may).
@@ -35,15 +34,15 @@ inline bool can_bond(const Model& model, std::uint32_t a, std::uint32_t b) {
 }
 
 void find_candidate_pairs(const Model& model, const State& state, StepScratch& scratch);
-void build_contact_rows(const Model& model, const State& state, StepScratch& scratch,
-                        StepStats& stats);
+// Takes state.contacts into the rows (it is empty until update_contact_memory).
+void build_contact_rows(const Model& model, State& state, StepScratch& scratch, StepStats& stats);
 void compute_free_velocities(const Model& model, const State& state, StepScratch& scratch);
 // Draws the sweep orders from state.rng.
 void solve_contacts(const Model& model, State& state, StepScratch& scratch, StepStats& stats);
 // Needs the State's velocities from the start of the step and the solved velocities.
 void account_work(const Model& model, const State& state, const StepScratch& scratch,
                   StepStats& stats);
-// Moves the new memory into state.contacts.
+// Writes the new memory, one entry a row, into state.contacts.
 void update_contact_memory(const Model& model, State& state, StepScratch& scratch,
                            StepStats& stats);
 void integrate(const Model& model, State& state, const StepScratch& scratch, StepStats& stats);

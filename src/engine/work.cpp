@@ -52,7 +52,7 @@ void account_work(const Model& model, const State& state, const StepScratch& scr
     const double normal = dt * row.rn * 0.5 * (r0.normal + r1.normal);
     // A cohesive row held at its bound -b F_c works against (or is pulled in by) the cohesive
     // barrier; every other normal force is a contact or an impact.
-    if (row.shift > 0.0 && row.rn <= row.lower) {
+    if (row.shift > 0.0 && row.rn <= lower_bound(row)) {
       w.cohesion += normal;
     } else {
       w.normal += normal;
