@@ -18,9 +18,10 @@ add_test(NAME faults_full_disk
           --work ${CMAKE_CURRENT_BINARY_DIR}/full_disk)
 # Where no tmpfs can be mounted (not root), the harness says so and exits 77: reported as skipped.
 set_tests_properties(faults_full_disk PROPERTIES SKIP_RETURN_CODE 77)
+# Also reproduce, and qs_analyze on a runs table under hostile names (skipped without --analyze).
 add_test(NAME faults_hostile_paths
   COMMAND /usr/bin/python3 ${faults} hostile-paths ${faults_args}
-          --work ${CMAKE_CURRENT_BINARY_DIR}/hostile_paths)
+          --analyze $<TARGET_FILE:qs_analyze> --work ${CMAKE_CURRENT_BINARY_DIR}/hostile_paths)
 add_test(NAME faults_lock
   COMMAND /usr/bin/python3 ${faults} lock ${faults_args} --work ${CMAKE_CURRENT_BINARY_DIR}/lock)
 set_tests_properties(faults_kill_run faults_kill_prepare faults_kill_penetrate faults_kill_study

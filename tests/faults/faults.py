@@ -2,7 +2,7 @@
 """Fault injection for the quicksand command (docs/reliability.md).
 
 usage: faults.py --quicksand BIN --source DIR --work DIR [--commands run,prepare,study,...]
-                 {kill,full-disk,hostile-paths,lock} [--kills N] [--seed S]
+                 [--analyze QS_ANALYZE] {kill,full-disk,hostile-paths,lock} [--kills N] [--seed S]
 
 Each harness runs every command of COMMANDS (or the --commands subset) the same way, so a new
 command is one more entry in that table:
@@ -15,7 +15,8 @@ command is one more entry in that table:
   hostile-paths  input and output paths with quotes, spaces, $(...), backquotes, a line break, a
                  leading dash, a percent sign and bytes that are not UTF-8: each works (the same
                  result as a plain path) or is refused with one line, and nothing is written
-                 outside the output folder.
+                 outside the output folder. Also reproduce, and qs_analyze (given --analyze) on a
+                 runs table under a hostile name.
   lock           a second process on a folder in use is refused with one line; the first is
                  unharmed.
 Exit status 0 when every case survived, 1 on the first failure (its reason on stderr), 77 when the
@@ -98,6 +99,23 @@ def prepare_spec(ctx):
         b"--set", b"tuning.enabled=false",
         b"--set", b"removal.mode='all'",
         b"--set", b"removal.check_time=2",
+    ]
+
+
+def reproduce_sets():
+    # The quick preset cut like the study: one sample of 60 grains, one short run, the extras off
+    # (about 3 s, most of it the report's figures).
+    return [
+        b"--set", b"study.seeds=1",
+        b"--set", b"study.densities=['max']",
+        b"--set", b"study.forces=[3.0]",
+        b"--set", b"penetration.max_time=1",
+        b"--set", b"deposition.grains=60",
+        b"--set", b"deposition.width=8",
+        b"--set", b"tuning.enabled=false",
+        b"--set", b"pullout.enabled=false",
+        b"--set", b"shear.enabled=false",
+        b"--set", b"drag.enabled=false",
     ]
 
 
@@ -209,6 +227,20 @@ COMMANDS = [
     ),
 ]
 
+# reproduce is the study with an embedded file: the study stands for it in the kill, full-disk and
+# lock harnesses; the hostile-paths harness gives it names of its own, as it reads its command line
+# with options of its own.
+REPRODUCE = Command(
+    name="reproduce",
+    start=lambda ctx, out: [ctx.qs, b"reproduce", *reproduce_sets(), b"--out", out, b"-q",
+                            b"--jobs", b"2"],
+    resume=lambda ctx, out: [ctx.qs, b"reproduce", *reproduce_sets(), b"--out", out, b"-q",
+                             b"--jobs", b"2"],
+    resumable=lambda out: True,
+    json_files=(b"summary.json",),
+    skipped=(b"index.html",),
+)
+
 
 # ---- Running and comparing ----------------------------------------------------------------------
 
@@ -218,6 +250,7 @@ class Context:
     qs: bytes
     source: str
     work: bytes
+    analyze: bytes = None  # qs_analyze, where given
 
 
 def run(argv, cwd=None, timeout=900):
@@ -227,10 +260,10 @@ def run(argv, cwd=None, timeout=900):
     return status, p.stdout, p.stderr
 
 
-def one_line_error(stderr, what):
+def one_line_error(stderr, what, prefix="quicksand: error: "):
     lines = stderr.decode("utf-8", "replace").splitlines()
     check(len(lines) == 1, "%s: expected one line on stderr, got %d: %r" % (what, len(lines), lines))
-    check(lines[0].startswith("quicksand: error: "), "%s: not an error line: %r" % (what, lines[0]))
+    check(lines[0].startswith(prefix), "%s: not an error line: %r" % (what, lines[0]))
     return lines[0]
 
 
@@ -497,47 +530,60 @@ def snapshot(root, skip):
     return seen
 
 
+MARKERS = (b"PWNED1", b"PWNED2", b"PWNED3")
+
+
+def no_marker(ctx, places, what):
+    for marker in MARKERS:
+        for place in (*places, ctx.work, b"/tmp", os.getcwd().encode()):
+            check(not os.path.exists(os.path.join(place, marker)),
+                  "%s: a part of the name ran as a command" % what)
+
+
 def harness_hostile(ctx, commands, args):
     report = []
     sandbox = os.path.join(ctx.work, b"sandbox")
     os.makedirs(sandbox)
+    # The study and the experiments take longer: every hostile part in one name (a leading dash
+    # first), and the bytes that are not UTF-8 in another.
+    few = [b"-" + b"".join(HOSTILE[:5]), HOSTILE[7]]
     for command in commands:
-        ref, _ = reference(ctx, command)
-        # The study and the experiments take longer: every hostile part in one name (a leading
-        # dash first), and the bytes that are not UTF-8 in another.
-        names = (HOSTILE if command.name in ("run", "prepare")
-                 else [b"-" + b"".join(HOSTILE[:5]), HOSTILE[7]])
-        worked = refused = 0
-        cwd = os.path.join(sandbox, command.name.encode())
-        os.makedirs(cwd)
-        for name in names:
-            # Relative to the working folder, so that a leading dash leads.
-            folder = os.path.join(cwd, name)
-            before = snapshot(ctx.work, folder)
-            status, _, err = run(command.start(ctx, name), cwd=cwd)
-            if status == 0:
-                expect_same(command, ref, folder, "%s --out %r" % (command.name, name))
-                worked += 1
-            else:
-                one_line_error(err, "%s --out %r" % (command.name, name))
-                check(not os.path.exists(folder), "%s --out %r refused, yet written"
-                      % (command.name, name))
-                refused += 1
-            after = snapshot(ctx.work, folder)
-            check(after == before, "%s --out %r: wrote outside its folder: %r"
-                  % (command.name, name, sorted(after - before)))
-            for marker in (b"PWNED1", b"PWNED2", b"PWNED3"):
-                for place in (cwd, sandbox, ctx.work, b"/tmp", os.getcwd().encode()):
-                    check(not os.path.exists(os.path.join(place, marker)),
-                          "%s --out %r: a part of the name ran as a command" % (command.name, name))
-        report.append("%s --out: %d hostile names worked, %d refused with one line"
-                      % (command.name, worked, refused))
+        names = HOSTILE if command.name in ("run", "prepare") else few
+        report.append(hostile_outs(ctx, command, names, sandbox))
+    report.append(hostile_outs(ctx, REPRODUCE, few, sandbox))
     report.append(hostile_inputs(ctx, sandbox))
+    report.append(hostile_analyze(ctx, few, sandbox))
     return report
 
 
+def hostile_outs(ctx, command, names, sandbox):
+    """command --out NAME for each name, relative to its working folder."""
+    ref, _ = reference(ctx, command)
+    worked = refused = 0
+    cwd = os.path.join(sandbox, command.name.encode())
+    os.makedirs(cwd)
+    for name in names:
+        # Relative to the working folder, so that a leading dash leads.
+        folder = os.path.join(cwd, name)
+        what = "%s --out %r" % (command.name, name)
+        before = snapshot(ctx.work, folder)
+        status, _, err = run(command.start(ctx, name), cwd=cwd)
+        if status == 0:
+            expect_same(command, ref, folder, what)
+            worked += 1
+        else:
+            one_line_error(err, what)
+            check(not os.path.exists(folder), "%s refused, yet written" % what)
+            refused += 1
+        after = snapshot(ctx.work, folder)
+        check(after == before, "%s: wrote outside its folder: %r" % (what, sorted(after - before)))
+        no_marker(ctx, (cwd, sandbox), what)
+    return ("%s --out: %d hostile names worked, %d refused with one line"
+            % (command.name, worked, refused))
+
+
 def hostile_inputs(ctx, sandbox):
-    """Scene files under hostile names, resume and check with hostile folders, qs_analyze."""
+    """Scene files under hostile names, resume and check with hostile folders."""
     scene = os.path.join(ctx.source, "examples", "settling_pile.toml")
     sets = [b"--set", b"stop.steps=20", b"-q"]
     cases = 0
@@ -563,10 +609,84 @@ def hostile_inputs(ctx, sandbox):
     status, _, err = run([ctx.qs, b"run", b"-scene.toml"], cwd=sandbox)
     check(status == 2, "run -scene.toml: %d" % status)
     one_line_error(err, "run -scene.toml")
-    for pwned in (b"PWNED1", b"PWNED2", b"PWNED3"):
-        check(not os.path.exists(os.path.join(sandbox, pwned)), "a scene name ran as a command")
+    no_marker(ctx, (sandbox,), "a scene name")
     return ("scene files, check, run, resume and view: %d cases with hostile names worked"
             % (cases + 1))
+
+
+ANALYZE_INPUTS = ("runs_csv", "samples_csv")  # summary.json records the tables it read
+
+
+def analyze_results(folder):
+    """{file: content} of a qs_analyze report, with the paths of its inputs dropped."""
+    out = {}
+    for rel, path in folder_files(folder).items():
+        with open(path, "rb") as f:
+            data = f.read()
+        if rel == b"summary.json":
+            summary = json.loads(data)
+            for key in ANALYZE_INPUTS:
+                summary["inputs"].pop(key)
+            data = json.dumps(summary, sort_keys=True).encode()
+        out[rel] = data
+    return out
+
+
+def hostile_analyze(ctx, names, sandbox):
+    """qs_analyze on the reproduce reference's runs table copied under hostile names, into
+    hostile --out folders: the same report as from the plain table."""
+    if ctx.analyze is None:
+        return "qs_analyze: skipped (no --analyze given)"
+    study = os.path.join(ctx.work, b"reference_reproduce")
+    cwd = os.path.join(sandbox, b"qs_analyze")
+    os.makedirs(cwd)
+    # Beside the copies, as qs_analyze reads samples.csv and copies parameters.json from there.
+    shutil.copy(os.path.join(study, b"runs.csv"), cwd)
+    shutil.copy(os.path.join(study, b"samples.csv"), cwd)
+    shutil.copy(os.path.join(study, b"report", b"parameters.json"), cwd)
+    ref = os.path.join(cwd, b"reference")
+    status, _, err = run([ctx.analyze, b"runs.csv", b"--out", b"reference", b"-q"], cwd=cwd)
+    check(status == 0, "qs_analyze on the plain table: %d %s" % (status, err))
+    expected = analyze_results(ref)
+    worked = refused = 0
+    for name in names:
+        table = b"runs " + name + b".csv"
+        shutil.copy(os.path.join(cwd, b"runs.csv"), os.path.join(cwd, table))
+        what = "qs_analyze %r --out %r" % (table, name)
+        folder = os.path.join(cwd, name)
+        before = snapshot(ctx.work, folder)
+        status, _, err = run([ctx.analyze, table, b"--out", name, b"-q"], cwd=cwd)
+        if status == 0:
+            check(not [p for p in folder_files(folder) if p.endswith(b".tmp")],
+                  "%s: temporaries left" % what)
+            got = analyze_results(folder)
+            check(sorted(got) == sorted(expected), "%s: other files than from the plain table: %r"
+                  % (what, sorted(set(got) ^ set(expected))))
+            for rel in expected:
+                check(got[rel] == expected[rel], "%s: %r differs from the plain table's"
+                      % (what, rel))
+            with open(os.path.join(folder, b"summary.json"), "rb") as f:
+                inputs = json.loads(f.read())["inputs"]
+            # Recorded as given, with the bytes that are not UTF-8 replaced.
+            check(inputs["runs_csv"] == table.decode("utf-8", "replace")
+                  and inputs["samples_csv"] == "samples.csv", "%s: inputs recorded as %r"
+                  % (what, inputs))
+            worked += 1
+        else:
+            one_line_error(err, what, prefix="qs_analyze: ")
+            check(not os.path.exists(folder), "%s refused, yet written" % what)
+            refused += 1
+        after = snapshot(ctx.work, folder)
+        check(after == before, "%s: wrote outside its folder: %r" % (what, sorted(after - before)))
+        no_marker(ctx, (cwd, sandbox), what)
+    # No "--" ends its options: a table named with a leading dash is an option, refused with one
+    # line and nothing written.
+    status, _, err = run([ctx.analyze, b"-runs.csv", b"--out", b"dash", b"-q"], cwd=cwd)
+    check(status == 1, "qs_analyze -runs.csv: %d" % status)
+    one_line_error(err, "qs_analyze -runs.csv", prefix="qs_analyze: ")
+    check(not os.path.exists(os.path.join(cwd, b"dash")), "qs_analyze -runs.csv: written")
+    return ("qs_analyze RUNS.csv --out: %d hostile names worked, %d refused with one line; a "
+            "table named with a leading dash refused with one line" % (worked, refused))
 
 
 # ---- lock ---------------------------------------------------------------------------------------
@@ -637,6 +757,7 @@ def main():
     parser.add_argument("--quicksand", required=True)
     parser.add_argument("--source", required=True)
     parser.add_argument("--work", required=True)
+    parser.add_argument("--analyze", help="qs_analyze, for the hostile-paths harness")
     parser.add_argument("--commands", default=",".join(c.name for c in COMMANDS))
     parser.add_argument("--kills", type=int, default=50)
     parser.add_argument("--seed", type=int, default=15)
@@ -650,7 +771,8 @@ def main():
     if os.path.exists(work):
         shutil.rmtree(work)
     os.makedirs(work)
-    ctx = Context(os.fsencode(os.path.abspath(args.quicksand)), os.path.abspath(args.source), work)
+    ctx = Context(os.fsencode(os.path.abspath(args.quicksand)), os.path.abspath(args.source), work,
+                  os.fsencode(os.path.abspath(args.analyze)) if args.analyze else None)
     started = time.monotonic()
     try:
         report = HARNESSES[args.harness](ctx, commands, args)
