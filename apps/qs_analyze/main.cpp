@@ -13,6 +13,8 @@
 
 #include "analysis/report.h"
 #include "analysis/runs_table.h"
+#include "text/files.h"
+#include "text/message.h"
 
 namespace {
 
@@ -140,17 +142,15 @@ int main(int argc, char** argv) {
     if (a.samples) sample_span = std::span<const qs::analysis::SampleRecord>(samples);
     const qs::analysis::StudyReport report =
         qs::analysis::analyze_study(runs, sample_span, a.options);
+    // Read before anything is written: a parameters file that cannot be read leaves no report.
+    std::optional<std::string> parameters;
+    if (a.parameters) parameters = qs::text::read_file(*a.parameters);
     qs::analysis::write_report(report, a.out);
-    if (a.parameters) {
-      const fs::path target = a.out / "parameters.json";
-      if (!fs::exists(target) || !fs::equivalent(*a.parameters, target)) {
-        fs::copy_file(*a.parameters, target, fs::copy_options::overwrite_existing);
-      }
-    }
+    if (parameters) qs::text::write_file_atomic(a.out / "parameters.json", *parameters);
     if (!a.quiet) print_summary(report);
     return 0;
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "qs_analyze: %s\n", e.what());
+    std::fprintf(stderr, "qs_analyze: %s\n", qs::text::one_line(e.what()).c_str());
     return 1;
   }
 }

@@ -3,25 +3,12 @@
 #include <algorithm>
 #include <vector>
 
+#include "text/message.h"
+
 namespace qs::io {
 
 std::string InputError::one_line(const std::string& text) {
-  std::string out;
-  out.reserve(text.size());
-  for (const char c : text) {
-    if (c == '\n') {
-      out += "\\n";
-    } else if (c == '\r') {
-      out += "\\r";
-    } else if (c == '\t') {
-      out += ' ';
-    } else if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) {
-      out += '?';
-    } else {
-      out += c;
-    }
-  }
-  return out;
+  return text::one_line(text);
 }
 
 int edit_distance(std::string_view a, std::string_view b) {

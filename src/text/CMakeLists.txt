@@ -7,6 +7,7 @@ add_library(qs_text
   csv.cpp
   files.cpp
   json.cpp
+  message.cpp
   numbers.cpp
 )
 target_include_directories(qs_text PUBLIC ${PROJECT_SOURCE_DIR}/src)

@@ -685,8 +685,18 @@ def hostile_analyze(ctx, names, sandbox):
     check(status == 1, "qs_analyze -runs.csv: %d" % status)
     one_line_error(err, "qs_analyze -runs.csv", prefix="qs_analyze: ")
     check(not os.path.exists(os.path.join(cwd, b"dash")), "qs_analyze -runs.csv: written")
+    # Inputs that cannot be read, under names with line breaks: one line, and no report.
+    for argv in ([b"missing\nruns.csv", b"--out", b"gone1"],
+                 [b"runs.csv", b"--samples", b"no\nsamples.csv", b"--out", b"gone2"],
+                 [b"runs.csv", b"--parameters", b"no\nparameters.json", b"--out", b"gone3"]):
+        what = "qs_analyze %r" % argv
+        status, _, err = run([ctx.analyze, *argv, b"-q"], cwd=cwd)
+        check(status == 1, "%s: %d" % (what, status))
+        one_line_error(err, what, prefix="qs_analyze: ")
+        check(not os.path.exists(os.path.join(cwd, argv[-1])), "%s: a report was written" % what)
     return ("qs_analyze RUNS.csv --out: %d hostile names worked, %d refused with one line; a "
-            "table named with a leading dash refused with one line" % (worked, refused))
+            "table named with a leading dash, and three unreadable inputs with line breaks in "
+            "their names, refused with one line and no report" % (worked, refused))
 
 
 # ---- lock ---------------------------------------------------------------------------------------
