@@ -13,3 +13,6 @@ target_link_libraries(qs_hold_ab PRIVATE qs_experiments qs_io)
 # (docs/reliability.md; bench/soak.sh, bench/memory.sh).
 add_executable(qs_soak soak.cpp)
 target_link_libraries(qs_soak PRIVATE qs_experiments qs_io)
+# The workload (bench/workload.sh): a prepared sample held at fractions of its F_c.
+add_executable(qs_hold hold.cpp)
+target_link_libraries(qs_hold PRIVATE qs_experiments qs_io)
