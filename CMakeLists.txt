@@ -55,6 +55,7 @@ add_library(qs_engine
   src/engine/kernel_coloured.cpp
   src/engine/anderson.cpp
   src/engine/kernel_domains.cpp
+  src/engine/threads.cpp
   src/engine/world.cpp
   # the stages of World::step (src/engine/stages.h)
   src/engine/contact_rows.cpp

@@ -22,7 +22,7 @@ struct ColouredRun {
 // thread). Returns the eq. (14) sums, added per fixed block in block order (the same for every
 // thread count).
 template <bool kRolling, bool kCorrection>
-SweepSums coloured_sweep(const ColouredRun& run, int thread, SpinBarrier* barrier, int sweep,
+SweepSums coloured_sweep(const ColouredRun& run, int thread, Barrier* barrier, int sweep,
                          bool reorder, std::vector<std::uint32_t>& colour_order, Rng& rng) {
   Workspace& ws = *run.ws;
   const SolverSettings& settings = *run.settings;

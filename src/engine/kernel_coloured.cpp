@@ -16,7 +16,7 @@ namespace {
 // so splitting a colour between threads cannot change any number: the result is the same for
 // every thread count, and the residual is summed per fixed block, in block order.
 template <bool kRolling, bool kCorrection>
-SolveResult run_coloured(const ColouredRun& run, int thread, SpinBarrier* barrier, Rng rng,
+SolveResult run_coloured(const ColouredRun& run, int thread, Barrier* barrier, Rng rng,
                          Rng* rng_out) {
   const SolverSettings& settings = *run.settings;
   std::vector<std::uint32_t> colour_order;
@@ -48,7 +48,7 @@ SolveResult solve_coloured(Workspace& ws, const SolverSettings& settings, double
   }
   // Every worker starts from the same generator; thread 0 hands its end state back.
   const Rng start = rng;
-  return run_on_threads(run.threads, [&](int thread, SpinBarrier* barrier) {
+  return run_on_threads(run.threads, [&](int thread, Barrier* barrier) {
     return run_coloured<kRolling, kCorrection>(run, thread, barrier, start,
                                                thread == 0 ? &rng : nullptr);
   });

@@ -36,7 +36,7 @@ void sweep_list(Workspace& ws, const std::vector<std::uint32_t>& begin,
 
 template <bool kRolling, bool kCorrection>
 SolveResult run_domains(Workspace& ws, DomainPlan& plan, const SolverSettings& settings,
-                        double friction, int workers, int thread, SpinBarrier* barrier) {
+                        double friction, int workers, int thread, Barrier* barrier) {
   const std::size_t lists = plan.begin.size();
   const std::size_t domains = lists - 1;
   std::vector<std::uint32_t> colour_order;
@@ -77,7 +77,7 @@ SolveResult solve_rows_domains(std::span<ContactRow> rows, std::span<BodyVelocit
   plan_domains(rows, velocity.size() - 1, std::max(1, settings.domains), rng, plan);
   const int workers = std::clamp(settings.threads, 1, static_cast<int>(plan.begin.size()) - 1);
   return solve_packed(rows, velocity, plan.map, settings, rolling, ws, [&]<bool kR, bool kC>() {
-    return run_on_threads(workers, [&](int thread, SpinBarrier* barrier) {
+    return run_on_threads(workers, [&](int thread, Barrier* barrier) {
       return run_domains<kR, kC>(ws, plan, settings, friction, workers, thread, barrier);
     });
   });

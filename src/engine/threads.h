@@ -1,50 +1,130 @@
-// The worker threads of the coloured and the domain kernels: a barrier, and one way to run a
-// sweep loop on several threads.
+// The worker threads of the coloured and the domain kernels: a barrier that spins briefly and
+// then sleeps, a pool of workers that live as long as the thread that started them, and one way
+// to run a sweep loop on several threads.
 #pragma once
 
 #include <atomic>
+#include <chrono>
+#include <cstddef>
+#include <optional>
 #include <thread>
+#include <type_traits>
 #include <vector>
 
 namespace qs::detail {
 
-// A sense-reversing barrier that spins briefly, then yields (the cores may be shared).
-class SpinBarrier {
+// How a thread waits for another (a barrier, the next run of the pool). A colour or a domain
+// sweep takes microseconds, so a short spin catches the usual wait. Past it the waiting thread
+// yields its core, for at most yield_before_sleep, and then sleeps (std::atomic wait: a futex on
+// Linux) until woken, so that a worker that waits long (between two solves, or for a thread that
+// lost its core on a busy machine) stops taking processor time from the others. Sleeping at once
+// after the spin was tried and rejected: on a loaded machine the woken thread comes back late,
+// arrives late at the next barrier, and the others spin out and sleep too; a 1000-disc pile on 2
+// threads took 80x longer per step than with yielding (bench/results/vm/threads.md).
+constexpr int spins_before_yield = 200;
+constexpr std::chrono::microseconds yield_before_sleep{1000};
+
+// Tells the core that this is a spin-wait loop (cheaper for a sibling hyper-thread).
+inline void relax_core() {
+#if defined(__x86_64__) || defined(__i386__)
+  __builtin_ia32_pause();
+#else
+  std::this_thread::yield();
+#endif
+}
+
+// Waits until `value` differs from `old`: spins, then yields, then sleeps on it.
+template <class T>
+void wait_for_change(const std::atomic<T>& value, T old) {
+  for (int spin = 0; spin < spins_before_yield; ++spin) {
+    if (value.load(std::memory_order_acquire) != old) return;
+    relax_core();
+  }
+  const auto start = std::chrono::steady_clock::now();
+  for (int k = 1; value.load(std::memory_order_acquire) == old; ++k) {
+    std::this_thread::yield();
+    if (k % 16 == 0 && std::chrono::steady_clock::now() - start > yield_before_sleep) {
+      while (value.load(std::memory_order_acquire) == old)
+        value.wait(old, std::memory_order_acquire);
+      return;
+    }
+  }
+}
+
+// A sense-reversing barrier for `count` threads.
+class Barrier {
  public:
-  explicit SpinBarrier(int count) : count_(count) {}
+  explicit Barrier(int count) : count_(count) {}
   void arrive_and_wait() {
-    const int phase = phase_.load(std::memory_order_relaxed);
+    const unsigned phase = phase_.load(std::memory_order_relaxed);
     if (waiting_.fetch_add(1, std::memory_order_acq_rel) + 1 == count_) {
       waiting_.store(0, std::memory_order_relaxed);
       phase_.store(phase + 1, std::memory_order_release);
+      phase_.notify_all();
       return;
     }
-    for (int spin = 0; phase_.load(std::memory_order_acquire) == phase; ++spin) {
-      if (spin > 2000) std::this_thread::yield();
-    }
+    wait_for_change(phase_, phase);
   }
 
  private:
   const int count_;
   std::atomic<int> waiting_{0};
-  std::atomic<int> phase_{0};
+  std::atomic<unsigned> phase_{0};
 };
 
-// Runs body(thread, barrier) for thread = 0 .. workers - 1, thread 0 on the calling thread and
-// the others on threads of their own, all sharing one barrier (nullptr when workers is 1); joins
-// them and returns what thread 0's body returned.
+// Worker threads that wait for work between solves instead of being started for each one. Each
+// thread that solves has its own pool (worker_pool()), so concurrent Worlds (a study's jobs)
+// never share workers; the workers end with that thread.
+class WorkerPool {
+ public:
+  WorkerPool() = default;
+  WorkerPool(const WorkerPool&) = delete;
+  WorkerPool& operator=(const WorkerPool&) = delete;
+  ~WorkerPool();
+
+  // Calls task(context, t) for t = 0 .. workers - 1, t = 0 on the calling thread, and returns
+  // when all have returned.
+  void run(int workers, void (*task)(void*, int), void* context);
+
+ private:
+  void work(int index, unsigned ticket);
+
+  std::vector<std::thread> threads_;  // worker t is threads_[t - 1]
+  // The current run: a counter times ticket_workers plus its number of workers (0: stop). One
+  // word, so that a worker reads which run it is and whether it takes part in one load.
+  std::atomic<unsigned> ticket_{0};
+  std::atomic<int> pending_{0};  // workers of the current run still busy (thread 0 not counted)
+  // Read only by the workers of the current run, after they read ticket_.
+  void (*task_)(void*, int) = nullptr;
+  void* context_ = nullptr;
+};
+
+// The calling thread's pool.
+WorkerPool& worker_pool();
+
+// Runs body(thread, barrier) for thread = 0 .. workers - 1 on the calling thread's pool, all
+// sharing one barrier (nullptr when workers is 1), and returns what thread 0's body returned.
 template <class Body>
 auto run_on_threads(int workers, Body&& body) {
-  if (workers <= 1) return body(0, static_cast<SpinBarrier*>(nullptr));
-  SpinBarrier barrier(workers);
-  std::vector<std::thread> pool;
-  pool.reserve(static_cast<std::size_t>(workers - 1));
-  for (int t = 1; t < workers; ++t)
-    pool.emplace_back([&body, &barrier, t] { body(t, &barrier); });
-  const auto result = body(0, &barrier);
-  for (std::thread& w : pool)
-    w.join();
-  return result;
+  using Result = std::invoke_result_t<Body&, int, Barrier*>;
+  if (workers <= 1) return body(0, static_cast<Barrier*>(nullptr));
+  struct Context {
+    std::remove_reference_t<Body>* body;
+    Barrier barrier;
+    std::optional<Result> result;
+  } context{&body, Barrier(workers), std::nullopt};
+  worker_pool().run(
+      workers,
+      [](void* c, int thread) {
+        Context& ctx = *static_cast<Context*>(c);
+        if (thread == 0) {
+          ctx.result.emplace((*ctx.body)(0, &ctx.barrier));
+        } else {
+          (*ctx.body)(thread, &ctx.barrier);
+        }
+      },
+      &context);
+  return *std::move(context.result);
 }
 
 }  // namespace qs::detail
