@@ -7,6 +7,7 @@
 #include "experiment_run.h"
 #include "folder_lock.h"
 #include "io/error.h"
+#include "io/run_files.h"
 #include "text/numbers.h"
 
 namespace quicksand {
@@ -49,7 +50,7 @@ int experiment_command(ExperimentKind kind, const std::vector<std::string>& argu
         args.out ? std::filesystem::path(*args.out) : default_experiment_folder(source, suffix);
     setup.emplace(prepare_experiment(std::move(spec), folder));
     lock = FolderLock(folder);  // before anything in it is looked at or removed (--replace)
-    claim_output_folder(folder, args.force, {"manifest.json"});
+    claim_output_folder(folder, args.force, {qs::io::manifest_file});
     options.progress = detect_progress_mode(args.quiet);
     options.kill_after_step = args.kill_after_step;
     options.command_line = {"quicksand", name};

@@ -9,6 +9,7 @@
 #include "io/checkpoint.h"
 #include "io/error.h"
 #include "io/image.h"
+#include "io/run_files.h"
 #include "io/sample_folder.h"
 #include "io/vtk.h"
 #include "qs/experiments/prepare.h"
@@ -23,10 +24,7 @@ using qs::text::Json;
 
 namespace {
 
-constexpr const char* checkpoint_name = "checkpoint.qsc";
-constexpr const char* manifest_name = "manifest.json";
 constexpr const char* spec_name = "experiment.toml";
-constexpr const char* series_name = "series.csv";
 constexpr const char* summary_name = "summary.json";
 
 template <class... T>
@@ -208,7 +206,7 @@ class ExperimentFolder {
                         const std::string& experiment, const std::string& series) {
     while (progress.next_checkpoint <= world.state().time)
       progress.next_checkpoint += spec_.output.checkpoint_interval;
-    qs::text::write_file_atomic(at(series_name), series);
+    qs::text::write_file_atomic(at(qs::io::series_file), series);
     qs::ModelInputs model = world.inputs();
     model.def.solver = solver;
     qs::io::Checkpoint c;
@@ -218,11 +216,11 @@ class ExperimentFolder {
     OutputProgress saved = progress;
     saved.wall_seconds = wall_seconds();
     c.run_data = join_run_data(saved, experiment);
-    qs::io::write_checkpoint(at(checkpoint_name), c, model, world.state());
+    qs::io::write_checkpoint(at(qs::io::checkpoint_file), c, model, world.state());
   }
 
   void write_results(const std::string& series, const Json& summary) {
-    qs::text::write_file_atomic(at(series_name), series);
+    qs::text::write_file_atomic(at(qs::io::series_file), series);
     qs::text::write_json_file(at(summary_name), summary);
   }
 
@@ -240,13 +238,13 @@ class ExperimentFolder {
     j["session_started_utc"] = started_utc_;
     j["resumed_from_step"] = resumed_from_ ? Json(*resumed_from_) : Json(nullptr);
     j["wall_seconds"] = wall_seconds();
-    j["outputs"] = {{"summary", summary_name},   {"series", series_name},
+    j["outputs"] = {{"summary", summary_name},   {"series", qs::io::series_file},
                     {"pvd", "series.pvd"},       {"frames", progress.frames.size()},
-                    {"images", progress.images}, {"checkpoint", checkpoint_name},
+                    {"images", progress.images}, {"checkpoint", qs::io::checkpoint_file},
                     {"parameters", spec_name}};
     j["parameters"] = qs::text::parse_json(spec_.resolved_json, "the experiment's parameters");
     if (!summary.is_null()) j["summary"] = summary;
-    qs::text::write_json_file(at(manifest_name), j);
+    qs::text::write_json_file(at(qs::io::manifest_file), j);
   }
 
   double wall_seconds() const {
@@ -415,10 +413,10 @@ int drive_shear(qs::World base, ShearProgress p, const ExperimentSpec& spec, Exp
 }
 
 qs::io::Checkpoint read_experiment_checkpoint(const fs::path& folder, ExperimentKind& kind) {
-  const fs::path file = folder / checkpoint_name;
+  const fs::path file = folder / qs::io::checkpoint_file;
   std::error_code ec;
   if (!fs::exists(file, ec)) {
-    throw InputError(folder.string() + ": no " + checkpoint_name +
+    throw InputError(folder.string() + ": no " + qs::io::checkpoint_file +
                      " here (expected the folder of a quicksand run)");
   }
   qs::io::Checkpoint c = qs::io::read_checkpoint(file);
@@ -430,7 +428,8 @@ qs::io::Checkpoint read_experiment_checkpoint(const fs::path& folder, Experiment
 
 bool manifest_complete(const fs::path& folder) {
   try {
-    const Json m = qs::text::parse_json(qs::text::read_file(folder / manifest_name), "manifest");
+    const Json m =
+        qs::text::parse_json(qs::text::read_file(folder / qs::io::manifest_file), "manifest");
     return m.value("status", "") == "complete";
   } catch (const std::exception&) {
     return false;
@@ -476,7 +475,7 @@ qs::World load_sample(const fs::path& folder) {
 qs::experiments::PenetrationResult load_penetration(const fs::path& folder) {
   ExperimentKind kind{};
   qs::io::Checkpoint c = read_experiment_checkpoint(folder, kind);
-  const std::string file = (folder / checkpoint_name).string();
+  const std::string file = (folder / qs::io::checkpoint_file).string();
   if (kind != ExperimentKind::penetration) {
     throw InputError(folder.string() + ": a " + to_string(kind) +
                      " run, not a penetration (expected a folder of quicksand penetrate)");
@@ -540,7 +539,7 @@ bool is_experiment_folder(const fs::path& folder) {
 int resume_experiment(const fs::path& folder, const ExperimentOptions& options) {
   ExperimentKind kind{};
   qs::io::Checkpoint c = read_experiment_checkpoint(folder, kind);
-  const std::string file = (folder / checkpoint_name).string();
+  const std::string file = (folder / qs::io::checkpoint_file).string();
   const ExperimentSpec spec = parse_experiment_spec(kind, c.scene_file, c.scene_text, c.overrides);
   const RunData data = split_run_data(c.run_data, file);
   if (manifest_complete(folder)) {

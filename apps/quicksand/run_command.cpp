@@ -5,6 +5,7 @@
 #include "commands.h"
 #include "folder_lock.h"
 #include "io/error.h"
+#include "io/run_files.h"
 #include "runner.h"
 
 namespace quicksand {
@@ -32,7 +33,7 @@ int run_command(const std::vector<std::string>& arguments) {
     setup.emplace(prepare_run(args.positional[0], args.sets, out));
     // Locked before anything in it is looked at or removed (--force).
     lock = FolderLock(setup->folder);
-    claim_output_folder(setup->folder, args.force, {"manifest.json"});
+    claim_output_folder(setup->folder, args.force, {qs::io::manifest_file});
     options.progress = detect_progress_mode(args.quiet);
     options.kill_after_step = args.kill_after_step;
     options.interrupt_after_step = args.interrupt_after_step;

@@ -15,6 +15,7 @@
 #include "io/build_info.h"
 #include "io/error.h"
 #include "io/image.h"
+#include "io/run_files.h"
 #include "io/series.h"
 #include "io/vtk.h"
 #include "text/files.h"
@@ -27,10 +28,7 @@ using qs::text::Json;
 
 namespace {
 
-constexpr const char* checkpoint_name = "checkpoint.qsc";
-constexpr const char* series_name = "series.csv";
 constexpr const char* pvd_name = "series.pvd";
-constexpr const char* manifest_name = "manifest.json";
 
 std::size_t dynamic_count(const qs::Model& model) {
   std::size_t n = 0;
@@ -92,7 +90,7 @@ class RunOutputs {
 };
 
 void RunOutputs::open_series(const char* mode) {
-  series_.emplace(at(series_name), mode);
+  series_.emplace(at(qs::io::series_file), mode);
 }
 
 void RunOutputs::write_series_row() {
@@ -124,7 +122,8 @@ void RunOutputs::write_checkpoint() {
   RunProgress progress = setup_.progress;
   progress.wall_seconds = wall_seconds();
   c.run_data = encode_run_progress(progress);
-  qs::io::write_checkpoint(at(checkpoint_name), c, setup_.world.inputs(), setup_.world.state());
+  qs::io::write_checkpoint(at(qs::io::checkpoint_file), c, setup_.world.inputs(),
+                           setup_.world.state());
   checkpoint_step_ = setup_.world.state().step;
 }
 
@@ -156,13 +155,13 @@ void RunOutputs::start_resumed() {
   const RunProgress& p = setup_.progress;
   std::error_code ec;
   remove_temporaries(setup_.folder);
-  const auto size = fs::file_size(at(series_name), ec);
+  const auto size = fs::file_size(at(qs::io::series_file), ec);
   if (ec || size < p.series_bytes) {
-    throw InputError(at(series_name).string() + ": shorter than the checkpoint records (" +
+    throw InputError(at(qs::io::series_file).string() + ": shorter than the checkpoint records (" +
                      std::to_string(p.series_bytes) + " bytes): the run folder is damaged");
   }
   // Drop what was written after the checkpoint: it is written again, identically.
-  fs::resize_file(at(series_name), p.series_bytes);
+  fs::resize_file(at(qs::io::series_file), p.series_bytes);
   qs::io::trim_frames(setup_.folder, p.frames);
   for (std::uint64_t i = p.images; fs::remove(at(qs::io::image_file_name(i)), ec); ++i) {
   }
@@ -207,11 +206,11 @@ void RunOutputs::write_manifest(const std::string& status, const std::string& st
                          {"frames", o.frame_every},
                          {"images", o.image_every},
                          {"checkpoints", o.checkpoint_every}};
-  j["outputs"] = {{"series", series_name},
+  j["outputs"] = {{"series", qs::io::series_file},
                   {"pvd", pvd_name},
                   {"frames", p.frames.size()},
                   {"images", p.images},
-                  {"checkpoint", checkpoint_name},
+                  {"checkpoint", qs::io::checkpoint_file},
                   {"scene", "scene.toml"},
                   {"resolved_scene", "scene.resolved.toml"}};
   j["steps_at_sweep_cap"] = p.capped_steps;
@@ -239,7 +238,7 @@ void RunOutputs::write_manifest(const std::string& status, const std::string& st
                   {"state_hash", hash}};
   }
   j["scene"] = qs::text::parse_json(setup_.scene.resolved_json, "the resolved scene");
-  qs::text::write_json_file(at(manifest_name), j);
+  qs::text::write_json_file(at(qs::io::manifest_file), j);
 }
 
 std::string stop_reason(const RunSetup& setup) {
@@ -303,10 +302,10 @@ RunSetup prepare_run(const fs::path& scene_file, const std::vector<std::string>&
 }
 
 RunSetup prepare_resume(const fs::path& folder) {
-  const fs::path file = folder / checkpoint_name;
+  const fs::path file = folder / qs::io::checkpoint_file;
   std::error_code ec;
   if (!fs::exists(file, ec)) {
-    throw InputError(folder.string() + ": no " + checkpoint_name +
+    throw InputError(folder.string() + ": no " + qs::io::checkpoint_file +
                      " here (expected the folder of a quicksand run)");
   }
   qs::io::Checkpoint c = qs::io::read_checkpoint(file);
@@ -354,7 +353,7 @@ std::string name_body(const RunSetup& setup, std::uint32_t index) {
 std::string what_is_kept(const RunSetup& setup, const std::optional<std::uint64_t>& step) {
   if (!step) return "no checkpoint was written yet: run it again with --force";
   return "its last good checkpoint (step " + std::to_string(*step) + ") is kept in " +
-         (setup.folder / checkpoint_name).string();
+         (setup.folder / qs::io::checkpoint_file).string();
 }
 
 // The one-line message of a numerical fault (docs/reliability.md).

@@ -6,6 +6,7 @@
 
 #include "io/checkpoint.h"
 #include "io/error.h"
+#include "io/run_files.h"
 #include "io/viewer_template.h"
 #include "io/vtk.h"
 #include "text/csv.h"
@@ -130,7 +131,7 @@ ViewerRun read_viewer_run(const fs::path& folder) {
                                         : folder.filename().string();
   const std::vector<FrameFiles> files = read_pvd(pvd);
   if (files.empty()) throw InputError(pvd.string() + ": lists no frames");
-  const SeriesTimes series = read_series_times(folder / "series.csv");
+  const SeriesTimes series = read_series_times(folder / series_file);
   run.start_time = series.first ? *series.first : files.front().time;
   for (const FrameFiles& f : files) {
     const fs::path particles = folder / f.particles;
@@ -171,8 +172,7 @@ ViewerRun read_viewer_run(const fs::path& folder) {
   }
   // The intruder (an experiment's manifest names it) and the floors (the checkpoint's walls).
   try {
-    const text::Json manifest =
-        text::parse_json(read_input(folder / "manifest.json"), "manifest.json");
+    const text::Json manifest = text::parse_json(read_input(folder / manifest_file), manifest_file);
     if (manifest.contains("intruder") && manifest["intruder"].is_number_integer()) {
       run.intruder = manifest["intruder"].get<int>();
     }
@@ -188,8 +188,8 @@ ViewerRun read_viewer_run(const fs::path& folder) {
   } catch (const std::exception&) {
     // A run without a readable manifest shows no intruder.
   }
-  if (fs::exists(folder / "checkpoint.qsc", ec)) {
-    run.floors = floor_heights(read_checkpoint(folder / "checkpoint.qsc").model.walls);
+  if (fs::exists(folder / checkpoint_file, ec)) {
+    run.floors = floor_heights(read_checkpoint(folder / checkpoint_file).model.walls);
   }
   return run;
 }

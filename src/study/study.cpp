@@ -7,6 +7,7 @@
 #include "io/checkpoint.h"
 #include "io/error.h"
 #include "io/image.h"
+#include "io/run_files.h"
 #include "io/sample_folder.h"
 #include "io/viewer.h"
 #include "io/vtk.h"
@@ -174,7 +175,7 @@ void penetration_task(const StudySpec& spec, const fs::path& out, const DensityS
   const bool viewed = is_viewed_run(spec, seed, xi, fi);
   const experiments::PenetrationResult r = penetrate(sample, pp, folder, viewed);
 
-  text::write_file_atomic(folder / "series.csv", experiments::series_csv(r));
+  text::write_file_atomic(folder / io::series_file, experiments::series_csv(r));
   if (viewed) {
     io::ViewerRun view = io::read_viewer_run(folder);
     view.title = "density " + d.label + ", seed " + std::to_string(seed) +
@@ -229,7 +230,7 @@ void pullout_task(const StudySpec& spec, const fs::path& out, std::uint64_t seed
   const experiments::PulloutResult r = experiments::run_pullout(pen, x.pullout_params);
   text::write_json_file(folder / "penetration.json", experiments::summary_json(pen));
   text::write_json_file(folder / "summary.json", experiments::summary_json(r));
-  text::write_file_atomic(folder / "series.csv", experiments::series_csv(r));
+  text::write_file_atomic(folder / io::series_file, experiments::series_csv(r));
   text::write_file_atomic(
       folder / "extras.row",
       analysis::format_pullout_row({.sample_seed = seed,
