@@ -18,9 +18,8 @@ namespace qs::detail {
 // yields its core, for at most yield_before_sleep, and then sleeps (std::atomic wait: a futex on
 // Linux) until woken, so that a worker that waits long (between two solves, or for a thread that
 // lost its core on a busy machine) stops taking processor time from the others. Sleeping at once
-// after the spin was tried and rejected: on a loaded machine the woken thread comes back late,
-// arrives late at the next barrier, and the others spin out and sleep too; a 1000-disc pile on 2
-// threads took 80x longer per step than with yielding (bench/results/vm/threads.md).
+// after the spin is avoided: on a loaded machine the woken thread comes back late, arrives late at
+// the next barrier, and the others spin out and sleep too, so that every barrier pays a wake-up.
 constexpr int spins_before_yield = 200;
 constexpr std::chrono::microseconds yield_before_sleep{1000};
 
