@@ -375,6 +375,11 @@ def harness_kill(ctx, commands, args):
                     argv = (command.resume(ctx, out) if command.resumable(out)
                             else command.start(ctx, out))
                     continue
+                if made > 0 and p.returncode == 2 and b"holds an earlier run" in err:
+                    # The last kill came after the command had written all it writes, between
+                    # its last write and its exit: the folder is finished, and the same command
+                    # refuses to overwrite it. Its files are held to the reference below.
+                    break
                 check(p.returncode == 0, "%s trial %d: exit %d after %d kills: %s"
                       % (command.name, trials, p.returncode, made, err))
                 break
