@@ -57,6 +57,14 @@ std::vector<FrameFiles> read_pvd(const fs::path& file) {
     if (!t || name.empty() || (part != "0" && part != "1")) {
       throw InputError(file.string() + ": a DataSet without a time, part or file");
     }
+    // Frames are files of the run folder: a name that leads out of it (absolute, or through
+    // "..") could name any file of the machine, a device that never ends among them.
+    const fs::path relative(name);
+    if (relative.is_absolute() || std::any_of(relative.begin(), relative.end(),
+                                              [](const fs::path& p) { return p == ".."; })) {
+      throw InputError(file.string() + ": the frame file '" + name +
+                       "' is outside the run folder (expected a path inside it)");
+    }
     if (!by_time.count(time)) order.push_back(time);
     FrameFiles& f = by_time[time];
     f.time = *t;

@@ -10,6 +10,7 @@
 
 #include "cli_fixture.h"
 #include "io/vtk.h"
+#include "text/files.h"
 
 namespace quicksand::test {
 namespace {
@@ -117,6 +118,18 @@ TEST(Penetrate, WritesARunFolderWhoseValuesAgree) {
   const Result none = run_quicksand("view " + sample.string(), dir);
   EXPECT_EQ(none.status, 2);
   EXPECT_NE(none.err.find("no series.pvd here"), std::string::npos) << none.err;
+  // A series.pvd that names a frame outside the run folder (a device that never ends, a file
+  // elsewhere) is refused with one line; nothing outside the folder is read.
+  for (const std::string frame : {"/dev/zero", "../sample/summary.json"}) {
+    const fs::path copy = dir / "outside";
+    fs::remove_all(copy);
+    fs::copy(run, copy, fs::copy_options::recursive);
+    qs::text::write_file_atomic(copy / "series.pvd",
+                                "<DataSet timestep=\"0\" part=\"0\" file=\"" + frame + "\"/>\n");
+    const Result outside = run_quicksand("view " + copy.string(), dir);
+    EXPECT_EQ(outside.status, 2) << frame;
+    EXPECT_NE(outside.err.find("is outside the run folder"), std::string::npos) << outside.err;
+  }
 
   // The default folder: out/<sample folder name>_F<force>, below the current folder.
   const Result d = run_quicksand("penetrate " + sample.string() + short_push + " -q", dir);

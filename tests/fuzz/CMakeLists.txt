@@ -2,7 +2,7 @@
 # (docs/reliability.md). The whole build gets coverage instrumentation and AddressSanitizer; each
 # target adds libFuzzer's main. .ci/run runs each briefly with the seeds of tests/fuzz/corpus/ and
 # of files it makes.
-foreach(target scene checkpoint particles sample_folder)
+foreach(target scene checkpoint particles sample_folder viewer)
   add_executable(qs_${target}_fuzz ${target}_fuzz.cpp)
   target_link_libraries(qs_${target}_fuzz PRIVATE qs_io)
   target_link_options(qs_${target}_fuzz PRIVATE -fsanitize=fuzzer)
