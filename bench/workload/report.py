@@ -187,7 +187,7 @@ for factor, want in (("1", True), ("0.9", False)):
         lines.append(f"| hold at {factor} F_c, the baseline's sample | {hold_cell(hb, factor)} | "
                      f"{hold_cell(hx, factor)} | {'yes' if okx else 'NO'} |")
 
-lines += ["", "Same physics (the issue's test): w/w_T within 0.02; v_avg within two combined stated "
+lines += ["", "Same physics (the criterion of bench/README.md): w/w_T within 0.02; v_avg within two combined stated "
           "errors, 2·√(σ_b² + σ_c²); the sample holding at its F_c and collapsing at 0.9 F_c. The "
           "F_c of each side is that side's own barely-stable search (1 % bracket).", ""]
 os.makedirs(results, exist_ok=True)
