@@ -285,6 +285,21 @@ bool same_settings(const WorldDef& def, const Checkpoint& c) {
 
 namespace {
 
+// The header before a payload of `length` bytes, and the trailer after it.
+std::string file_header(std::uint64_t length) {
+  Encoder head;
+  head.bytes(std::string_view(magic, sizeof magic));
+  head.u32(checkpoint_version);
+  head.u32(0);
+  head.u64(length);
+  return std::move(head.out);
+}
+std::string file_trailer(std::uint64_t checksum) {
+  Encoder trailer;
+  trailer.u64(checksum);
+  return std::move(trailer.out);
+}
+
 // The whole file, handed to `write` in pieces: the header (with the payload's length, counted
 // first), the payload streamed through its checksum, the checksum.
 void encode_to(const Checkpoint& c, const ModelInputs& model, const State& state,
@@ -292,12 +307,7 @@ void encode_to(const Checkpoint& c, const ModelInputs& model, const State& state
   Encoder count = Encoder::counting();
   for_each_part(c, model, state, checkpoint_version,
                 [&count](const char*, const auto& part) { put(count, part); });
-  Encoder head;
-  head.bytes(std::string_view(magic, sizeof magic));
-  head.u32(checkpoint_version);
-  head.u32(0);
-  head.u64(count.size() + c.run_data.size());
-  write(head.out);
+  write(file_header(count.size() + c.run_data.size()));
 
   std::uint64_t checksum = fnv1a_start;
   Encoder payload = Encoder::streaming([&](std::string_view piece) {
@@ -308,12 +318,14 @@ void encode_to(const Checkpoint& c, const ModelInputs& model, const State& state
                 [&payload](const char*, const auto& part) { put(payload, part); });
   payload.bytes(c.run_data);
   payload.flush();
-  Encoder trailer;
-  trailer.u64(checksum);
-  write(trailer.out);
+  write(file_trailer(checksum));
 }
 
 }  // namespace
+
+std::string checkpoint_file_of_payload(std::string_view payload) {
+  return file_header(payload.size()) + std::string(payload) + file_trailer(fnv1a(payload));
+}
 
 std::string encode_checkpoint(const Checkpoint& c) {
   std::string file;

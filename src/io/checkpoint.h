@@ -41,6 +41,9 @@ World restore_world(const Checkpoint& checkpoint);
 bool same_settings(const WorldDef& def, const Checkpoint& checkpoint);
 
 std::string encode_checkpoint(const Checkpoint& checkpoint);
+// A checkpoint file of this version around `payload`, the bytes after the header: the header with
+// its length and the checksum (for the fuzzers, which vary the payload and not its wrapping).
+std::string checkpoint_file_of_payload(std::string_view payload);
 // Throws InputError naming `name` when the bytes are not a valid checkpoint of a version this
 // quicksand reads.
 Checkpoint decode_checkpoint(std::string_view bytes, const std::string& name);

@@ -5,12 +5,12 @@
 #include <cstdint>
 #include <string>
 
-#include "fuzz_input.h"
 #include "io/checkpoint.h"
 #include "io/error.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  const std::string file = qs::fuzz::checkpoint_file({reinterpret_cast<const char*>(data), size});
+  const std::string file =
+      qs::io::checkpoint_file_of_payload({reinterpret_cast<const char*>(data), size});
   try {
     const qs::io::Checkpoint c = qs::io::decode_checkpoint(file, "fuzz.qsc");
     // A decoded checkpoint re-encodes to the same bytes.

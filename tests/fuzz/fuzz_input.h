@@ -7,8 +7,6 @@
 #include <string_view>
 #include <vector>
 
-#include "io/checkpoint.h"
-
 namespace qs::fuzz {
 
 // A document and its --set overrides: lines starting with "--set " are overrides, the rest is the
@@ -34,27 +32,6 @@ inline DocumentWithOverrides split_overrides(std::string_view text) {
     at = end + 1;
   }
   return out;
-}
-
-// `payload` in a valid checkpoint header and checksum (io/checkpoint.h), so that the fuzzer
-// reaches the decoder rather than the checksum test.
-inline std::string checkpoint_file(std::string_view payload) {
-  auto put = [](std::string& out, std::uint64_t v, int bytes) {
-    for (int k = 0; k < bytes; ++k)
-      out += static_cast<char>((v >> (8 * k)) & 0xffu);
-  };
-  std::uint64_t h = 0xcbf29ce484222325ULL;
-  for (const char c : payload) {
-    h ^= static_cast<unsigned char>(c);
-    h *= 0x100000001b3ULL;
-  }
-  std::string file = "QSCHECK\n";
-  put(file, io::checkpoint_version, 4);
-  put(file, 0, 4);
-  put(file, payload.size(), 8);
-  file += payload;
-  put(file, h, 8);
-  return file;
 }
 
 }  // namespace qs::fuzz

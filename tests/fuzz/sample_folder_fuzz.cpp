@@ -7,7 +7,7 @@
 #include <string>
 #include <string_view>
 
-#include "fuzz_input.h"
+#include "io/checkpoint.h"
 #include "io/error.h"
 #include "io/sample_folder.h"
 
@@ -17,7 +17,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const std::string_view summary = bytes.substr(0, nul);
   const std::string_view rest = nul == std::string_view::npos ? "" : bytes.substr(nul + 1);
   const bool whole = size > 0 && (data[0] & 1u) != 0;
-  const std::string checkpoint = whole ? std::string(rest) : qs::fuzz::checkpoint_file(rest);
+  const std::string checkpoint =
+      whole ? std::string(rest) : qs::io::checkpoint_file_of_payload(rest);
   try {
     const qs::io::SampleFolder s = qs::io::parse_sample_folder(checkpoint, summary, "fuzz");
     if (static_cast<std::size_t>(s.particles) != s.checkpoint.model.radius.size()) {

@@ -55,6 +55,11 @@ TEST(Checkpoint, StreamedFromTheWorldEqualsTheEncodedCopy) {
   EXPECT_TRUE(decode_checkpoint(written, "streamed").state == world.state());
   std::filesystem::remove(file);
 
+  // The header and the checksum around the payload alone are the encoder's.
+  const std::string encoded = encode_checkpoint(c);
+  EXPECT_EQ(checkpoint_file_of_payload(std::string_view(encoded).substr(24, encoded.size() - 32)),
+            encoded);
+
   for (const std::size_t chunk : {1, 7, 64}) {
     std::string pieces;
     int calls = 0;
