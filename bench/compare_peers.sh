@@ -19,16 +19,13 @@
 # Bench-only Debian packages (lammps, libbox2d-dev, python3-numpy, python3-scipy, time) are
 # installed here when missing; the project itself does not need them.
 set -euo pipefail
-root=$(cd "$(dirname "$0")/.." && pwd)
+source "$(dirname "$0")/results_dir.sh"
 sizes=${1:-"4000 16000"}
 reps=${2:-3}
 codes=${3:-"qs qs2 box2d lammps"}
-machine=${QS_MACHINE:-$(hostname -s)}
 shared=${QS_SHARED:-$root/../shared}
 tol=${QS_TOL:-1e-4}
 dt=${QS_DT:-0.01}
-out=$root/bench/results/$machine
-mkdir -p "$out"
 csv=$out/compare_peers.csv
 md=$out/compare_peers.md
 

@@ -2,15 +2,12 @@
 # The kill test in full (docs/reliability.md): tests/faults/faults.py kill with 50 SIGKILLs at
 # seeded random moments for each command (run, prepare, penetrate, study), every result held to the
 # uninterrupted one. CI runs the same harness with a few kills a command (tests/faults). Writes
-# the summary to bench/results/$QS_MACHINE/kill_anywhere.md (default machine name: vm).
+# the summary to bench/results/$QS_MACHINE/kill_anywhere.md (QS_MACHINE: bench/results_dir.sh).
 # usage: bench/kill_anywhere.sh [KILLS] [SEED]
 set -euo pipefail
-root=$(cd "$(dirname "$0")/.." && pwd)
+source "$(dirname "$0")/results_dir.sh"
 kills=${1:-50}
 seed=${2:-15}
-machine=${QS_MACHINE:-vm}
-out=$root/bench/results/$machine
-mkdir -p "$out"
 "$root/scripts/build.sh" >/dev/null
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT

@@ -3,15 +3,12 @@
 # square lattice of touching discs of radius 0.5 on a floor, 3 steps, a series row each step, no
 # frames or images, and the final checkpoint. The peak is the kernel's (getrusage of the finished
 # child, ru_maxrss). One Markdown row per N is appended to bench/results/$QS_MACHINE/memory.md
-# (default machine name: vm). Target: at most 1 KiB a disc at N = 10^6.
+# (QS_MACHINE: bench/results_dir.sh). Target: at most 1 KiB a disc at N = 10^6.
 # usage: bench/memory.sh [N ...]   (default: 100000 1000000)
 set -euo pipefail
-root=$(cd "$(dirname "$0")/.." && pwd)
+source "$(dirname "$0")/results_dir.sh"
 sizes=("$@")
 [ ${#sizes[@]} -gt 0 ] || sizes=(100000 1000000)
-machine=${QS_MACHINE:-vm}
-out=$root/bench/results/$machine
-mkdir -p "$out"
 "$root/scripts/build.sh" >/dev/null
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT

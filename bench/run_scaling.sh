@@ -3,12 +3,9 @@
 # scaling.md and scaling.png (log-log time per step against N; matplotlib from Debian's python3).
 # usage: bench/run_scaling.sh [SIZES=1000,4000,16000,64000,100000] [KERNELS="reference fast colored"]
 set -euo pipefail
-root=$(cd "$(dirname "$0")/.." && pwd)
+source "$(dirname "$0")/results_dir.sh"
 sizes=${1:-1000,4000,16000,64000,100000}
 kernels=${2:-"reference fast colored"}
-machine=${QS_MACHINE:-$(hostname -s)}
-out=$root/bench/results/$machine
-mkdir -p "$out"
 cmake -S "$root" -B "$root/build-bench" -G Ninja -DCMAKE_BUILD_TYPE=Release -DQS_BUILD_TESTS=OFF >/dev/null
 cmake --build "$root/build-bench" -j 2 --target qs_scaling >/dev/null
 csv=$out/scaling.csv

@@ -3,14 +3,11 @@
 # for the given N and solver tolerances, and appends one Markdown row per run to
 # bench/results/<machine>/settle2d.md. Usage: bench/run_settle.sh "1000 4000" "1e-3 1e-4" [dt]
 set -euo pipefail
-root=$(cd "$(dirname "$0")/.." && pwd)
+source "$(dirname "$0")/results_dir.sh"
 sizes=${1:-"1000 4000"}
 tolerances=${2:-"1e-3 1e-4"}
 dt=${3:-0.01}
-machine=${QS_MACHINE:-$(hostname -s)}
 shared=${QS_SHARED:-$root/../shared}
-out=$root/bench/results/$machine
-mkdir -p "$out"
 "$root/scripts/build.sh" >/dev/null
 table=$out/settle2d.md
 if [ ! -f "$table" ]; then

@@ -4,11 +4,11 @@
 # builds side by side (e.g. a baseline and a candidate), REPS times in turn. Reports the median
 # wall time of the loop and its spread (min-max), the speedup of 2 threads over 1, and checks that
 # 1 and 2 threads give the same final state (the same kinetic energy, printed to 4 digits, and the
-# same sweeps a step). Writes bench/results/$QS_MACHINE/threads.md (default machine name: vm).
+# same sweeps a step). Writes bench/results/$QS_MACHINE/threads.md (QS_MACHINE: bench/results_dir.sh).
 # usage: bench/threads.sh [--sizes "4000 16000"] [--T "5 2"] [--reps 3] [NAME=BUILD_DIR ...]
 #   (default: now=build; BUILD_DIR holds bench/qs_settle2d)
 set -euo pipefail
-root=$(cd "$(dirname "$0")/.." && pwd)
+source "$(dirname "$0")/results_dir.sh"
 sizes="4000 16000"
 times="5 2"
 reps=3
@@ -23,10 +23,7 @@ while [ $# -gt 0 ]; do
   esac
 done
 [ ${#builds[@]} -gt 0 ] || builds=("now=$root/build")
-machine=${QS_MACHINE:-vm}
 shared=${QS_SHARED:-$root/../shared}
-out=$root/bench/results/$machine
-mkdir -p "$out"
 read -r -a size_list <<<"$sizes"
 read -r -a time_list <<<"$times"
 [ ${#size_list[@]} -eq ${#time_list[@]} ] || { echo "threads.sh: --sizes and --T differ in length" >&2; exit 2; }

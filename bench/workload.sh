@@ -19,7 +19,7 @@
 # Env: QS_MACHINE (default hostname -s). Writes bench/results/<machine>/workload.md and
 # workload.csv (one row per run and side; rewritten).
 set -euo pipefail
-root=$(cd "$(dirname "$0")/.." && pwd)
+source "$(dirname "$0")/results_dir.sh"
 base=9a82866
 cand=HEAD
 reps=1
@@ -35,9 +35,7 @@ while [ $# -gt 0 ]; do
     *) echo "workload.sh: unknown argument '$1' (see the usage at the top of the script)" >&2; exit 2 ;;
   esac
 done
-machine=${QS_MACHINE:-$(hostname -s)}
-results=$root/bench/results/$machine
-mkdir -p "$results"
+results=$out
 command -v /usr/bin/time >/dev/null || { echo "workload.sh: /usr/bin/time is missing (Debian package time)" >&2; exit 2; }
 
 work=$(mktemp -d /tmp/qs_workload.XXXXXX)
