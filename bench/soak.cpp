@@ -8,7 +8,10 @@
 // bonds and the bonds broken so far; the resident and the peak resident memory of the process.
 // Prints one CSV row per sample, then the verdict on each criterion:
 //   drift      every disc within 1e-9 <r> of where it started;
-//   energy     the kinetic energy of the last tenth of the run no higher than of the first tenth;
+//   energy     the kinetic energy of the last tenth of the run no higher than of the first tenth,
+//              or than the round-off floor: the energy of every disc moving at the speed that
+//              would carry it 1e-9 <r> over the whole run (below it no disc can drift past the
+//              drift criterion, and energies there are round-off, which goes up as well as down);
 //   bonds      none broken;
 //   memory     the resident memory after the first sample never above it by more than 1 MiB.
 // Exit status 0 when every criterion holds, 1 otherwise.
@@ -138,13 +141,18 @@ int main(int argc, char** argv) {
   const double last_energy = *std::max_element(energy.end() - tenth, energy.end());
   const long rss_growth = *std::max_element(resident.begin(), resident.end()) - resident.front();
   const bool drift_ok = worst_drift < 1e-9;
-  const bool energy_ok = last_energy <= first_energy;
+  const double floor_speed =
+      1e-9 * mean_radius / (static_cast<double>(steps) * model.def.solver.dt);
+  double energy_floor = 0.0;
+  for (const double m : model.mass)
+    energy_floor += 0.5 * m * floor_speed * floor_speed;
+  const bool energy_ok = last_energy <= std::max(first_energy, energy_floor);
   const bool bonds_ok = broken == 0;
   const bool memory_ok = rss_growth <= 1024;
   std::printf("# drift: max displacement %.3e <r> (criterion < 1e-9): %s\n", worst_drift,
               drift_ok ? "holds" : "FAILS");
-  std::printf("# energy: max KE first tenth %.3e, last tenth %.3e: %s\n", first_energy, last_energy,
-              energy_ok ? "holds" : "FAILS");
+  std::printf("# energy: max KE first tenth %.3e, last tenth %.3e, round-off floor %.3e: %s\n",
+              first_energy, last_energy, energy_floor, energy_ok ? "holds" : "FAILS");
   std::printf("# bonds: %lld broken of %zu: %s\n", broken, bonds_start,
               bonds_ok ? "holds" : "FAILS");
   std::printf("# memory: resident growth %ld KiB after the first sample (criterion <= 1024): %s\n",
