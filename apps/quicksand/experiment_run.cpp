@@ -15,6 +15,7 @@
 #include "qs/experiments/prepare.h"
 #include "runner.h"
 #include "text/files.h"
+#include "text/message.h"
 
 namespace quicksand {
 namespace fs = std::filesystem;
@@ -291,7 +292,7 @@ int drive(Driver& driver, ExperimentFolder& out, const ExperimentOptions& option
       out.write_manifest("interrupted", world, driver.intruder(), Json());
       std::fprintf(stderr,
                    "quicksand: interrupted at step %ld; continue with: quicksand resume %s\n",
-                   driver.steps(), qs::io::InputError::one_line(out.folder().string()).c_str());
+                   driver.steps(), qs::text::one_line(out.folder().string()).c_str());
       return 128 + caught_interrupt();
     }
   }
@@ -302,9 +303,9 @@ int drive(Driver& driver, ExperimentFolder& out, const ExperimentOptions& option
   out.write_manifest("complete", driver.world(), driver.intruder(), summary);
   if (options.progress != ProgressMode::quiet) {
     std::printf("quicksand: %s: %s; %zu frames, %llu images; %.1f s\n",
-                qs::io::InputError::one_line(out.folder().string()).c_str(),
-                driver.result().c_str(), out.progress.frames.size(),
-                static_cast<unsigned long long>(out.progress.images), out.wall_seconds());
+                qs::text::one_line(out.folder().string()).c_str(), driver.result().c_str(),
+                out.progress.frames.size(), static_cast<unsigned long long>(out.progress.images),
+                out.wall_seconds());
   }
   return 0;
 }
@@ -389,7 +390,7 @@ int drive_shear(qs::World base, ShearProgress p, const ExperimentSpec& spec, Exp
       status.finish();
       out.write_manifest("interrupted", base, -1, Json());
       std::fprintf(stderr, "quicksand: interrupted; continue with: quicksand resume %s\n",
-                   qs::io::InputError::one_line(out.folder().string()).c_str());
+                   qs::text::one_line(out.folder().string()).c_str());
       return 128 + caught_interrupt();
     }
   }
@@ -399,7 +400,7 @@ int drive_shear(qs::World base, ShearProgress p, const ExperimentSpec& spec, Exp
   out.write_manifest("complete", base, -1, summary);
   if (options.progress != ProgressMode::quiet) {
     std::printf("quicksand: %s: shear strength at %zu depths, intact and collapsed:\n",
-                qs::io::InputError::one_line(out.folder().string()).c_str(), n);
+                qs::text::one_line(out.folder().string()).c_str(), n);
     for (std::size_t k = 0; k < n; ++k) {
       const ex::ShearPoint& a = p.intact[k];
       const ex::ShearPoint& b = p.collapsed[k];
@@ -544,14 +545,14 @@ int resume_experiment(const fs::path& folder, const ExperimentOptions& options) 
   const RunData data = split_run_data(c.run_data, file);
   if (manifest_complete(folder)) {
     std::printf("quicksand: %s is complete; nothing to resume\n",
-                qs::io::InputError::one_line(folder.string()).c_str());
+                qs::text::one_line(folder.string()).c_str());
     return 0;
   }
   qs::World world = qs::io::restore_world(c);
   const std::uint64_t step = world.state().step;
   if (options.progress != ProgressMode::quiet) {
     std::fprintf(stderr, "quicksand: resuming the %s in %s from step %llu\n", to_string(kind),
-                 qs::io::InputError::one_line(folder.string()).c_str(),
+                 qs::text::one_line(folder.string()).c_str(),
                  static_cast<unsigned long long>(step));
   }
   ExperimentFolder out(folder, spec, options);

@@ -5,6 +5,7 @@
 #include "data_dir.h"
 #include "io/build_info.h"
 #include "io/error.h"
+#include "text/message.h"
 
 namespace quicksand {
 
@@ -248,7 +249,7 @@ void print_version() {
 
 void print_error(const std::string& message) {
   // One line whatever the message quotes (a path with a line break in it).
-  std::fprintf(stderr, "quicksand: error: %s\n", qs::io::InputError::one_line(message).c_str());
+  std::fprintf(stderr, "quicksand: error: %s\n", qs::text::one_line(message).c_str());
 }
 
 }  // namespace quicksand

@@ -26,6 +26,7 @@
 #include "text/csv.h"
 #include "text/files.h"
 #include "text/json.h"
+#include "text/message.h"
 
 namespace quicksand {
 namespace fs = std::filesystem;
@@ -235,8 +236,7 @@ int prepare_command(const std::vector<std::string>& arguments) {
     finished();
     print_result(r, args.quiet);
     if (!args.quiet)
-      std::fprintf(stderr, "prepare: wrote %s\n",
-                   qs::io::InputError::one_line(out.string()).c_str());
+      std::fprintf(stderr, "prepare: wrote %s\n", qs::text::one_line(out.string()).c_str());
     return r.report.stable_after_removal ? exit_ok : exit_failure;
   }
 
@@ -282,8 +282,7 @@ int prepare_command(const std::vector<std::string>& arguments) {
   qs::text::write_json_file(out / "seeds.json", json);
   finished();
   if (!args.quiet) {
-    std::fprintf(stderr, "prepare: wrote %s\n%s",
-                 qs::io::InputError::one_line(out.string()).c_str(),
+    std::fprintf(stderr, "prepare: wrote %s\n%s", qs::text::one_line(out.string()).c_str(),
                  qs::text::json_text(json).c_str());
   }
   return exit_ok;

@@ -5,6 +5,7 @@
 #include "folder_lock.h"
 #include "io/error.h"
 #include "runner.h"
+#include "text/message.h"
 
 namespace quicksand {
 
@@ -39,7 +40,7 @@ int resume_command(const std::vector<std::string>& arguments) {
     setup.emplace(prepare_resume(folder));
     if (run_finished(*setup)) {
       std::printf("quicksand: %s is complete (step %llu); nothing to resume\n",
-                  qs::io::InputError::one_line(setup->folder.string()).c_str(),
+                  qs::text::one_line(setup->folder.string()).c_str(),
                   static_cast<unsigned long long>(setup->world.state().step));
       return exit_ok;
     }
@@ -50,7 +51,7 @@ int resume_command(const std::vector<std::string>& arguments) {
     options.command_line.insert(options.command_line.end(), arguments.begin(), arguments.end());
     if (options.progress != ProgressMode::quiet) {
       std::fprintf(stderr, "quicksand: resuming %s from step %llu\n",
-                   qs::io::InputError::one_line(setup->folder.string()).c_str(),
+                   qs::text::one_line(setup->folder.string()).c_str(),
                    static_cast<unsigned long long>(setup->world.state().step));
     }
   } catch (const qs::io::InputError& e) {

@@ -20,6 +20,7 @@
 #include "io/vtk.h"
 #include "text/files.h"
 #include "text/json.h"
+#include "text/message.h"
 
 namespace quicksand {
 namespace fs = std::filesystem;
@@ -439,7 +440,7 @@ int step_to_the_end(RunSetup& setup, const RunOptions& options, RunOutputs& outp
       std::fprintf(stderr,
                    "quicksand: interrupted at step %llu; continue with: quicksand resume %s\n",
                    static_cast<unsigned long long>(world.state().step),
-                   qs::io::InputError::one_line(setup.folder.string()).c_str());
+                   qs::text::one_line(setup.folder.string()).c_str());
       return 128 + caught_interrupt();
     }
   }
@@ -450,7 +451,7 @@ int step_to_the_end(RunSetup& setup, const RunOptions& options, RunOutputs& outp
     const qs::State& state = world.state();
     std::printf(
         "quicksand: %s after %llu steps (t = %.6g, %s); %zu frames, %llu images%s; %.1f s\n",
-        qs::io::InputError::one_line(setup.folder.string()).c_str(),
+        qs::text::one_line(setup.folder.string()).c_str(),
         static_cast<unsigned long long>(state.step), state.time,
         reason == "settled" ? "settled" : "end of run", p.frames.size(),
         static_cast<unsigned long long>(p.images), sweep_cap_note(setup).c_str(),

@@ -20,6 +20,7 @@
 #include "study_presets.h"
 #include "study_spec.h"
 #include "text/json.h"
+#include "text/message.h"
 
 namespace quicksand {
 namespace fs = std::filesystem;
@@ -115,7 +116,7 @@ int write_study_report(const fs::path& out, const qs::study::StudySpec& spec, in
   }
   if (!quiet) {
     std::fprintf(stderr, "study: report in %s\n",
-                 qs::io::InputError::one_line((report / "index.html").string()).c_str());
+                 qs::text::one_line((report / "index.html").string()).c_str());
   }
   return exit_ok;
 }

@@ -7,6 +7,7 @@
 #include "io/error.h"
 #include "io/viewer.h"
 #include "text/files.h"
+#include "text/message.h"
 
 namespace quicksand {
 
@@ -28,8 +29,7 @@ int view_command(const std::vector<std::string>& arguments) {
     qs::text::write_file_atomic(file, qs::io::viewer_html(run));
     if (!args.quiet) {
       std::printf("quicksand: %s: %zu frames, %zu discs; open it in a browser\n",
-                  qs::io::InputError::one_line(file.string()).c_str(), run.frames.size(),
-                  run.radius.size());
+                  qs::text::one_line(file.string()).c_str(), run.frames.size(), run.radius.size());
     }
     return exit_ok;
   } catch (const qs::io::InputError& e) {

@@ -3,13 +3,7 @@
 #include <algorithm>
 #include <vector>
 
-#include "text/message.h"
-
 namespace qs::io {
-
-std::string InputError::one_line(const std::string& text) {
-  return text::one_line(text);
-}
 
 int edit_distance(std::string_view a, std::string_view b) {
   std::vector<int> row(b.size() + 1);

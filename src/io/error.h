@@ -8,13 +8,14 @@
 #include <string>
 #include <string_view>
 
+#include "text/message.h"
+
 namespace qs::io {
 
 // The message is kept to one line: control characters (from user text quoted in it) are escaped.
 class InputError : public std::runtime_error {
  public:
-  explicit InputError(const std::string& message) : std::runtime_error(one_line(message)) {}
-  static std::string one_line(const std::string& text);
+  explicit InputError(const std::string& message) : std::runtime_error(text::one_line(message)) {}
 };
 
 // Edit distance (Levenshtein) between two keys, for "did you mean" suggestions.
