@@ -2,15 +2,13 @@
 # Soak (docs/reliability.md): a settled cohesive sample held for 10^6 steps by bench/soak.cpp
 # (qs_soak), sampled every 10^4 steps. Writes the samples to bench/results/$QS_MACHINE/soak.csv and
 # the verdicts (drift below 1e-9 <r>, no growth of the kinetic energy, no bond broken, flat
-# resident memory) with the command to soak.md (default machine name: vm). Takes tens of minutes.
+# resident memory) with the command to soak.md (QS_MACHINE: bench/results_dir.sh). About a minute
+# here (120 discs).
 # usage: bench/soak.sh [STEPS] [EVERY]
 set -euo pipefail
-root=$(cd "$(dirname "$0")/.." && pwd)
+source "$(dirname "$0")/results_dir.sh"
 steps=${1:-1000000}
 every=${2:-10000}
-machine=${QS_MACHINE:-vm}
-out=$root/bench/results/$machine
-mkdir -p "$out"
 "$root/scripts/build.sh" >/dev/null
 log=$(mktemp)
 trap 'rm -f "$log"' EXIT
