@@ -24,7 +24,7 @@ int main(int argc, char** argv) {
       return exit_ok;
     }
     if (command == "help") {
-      if (args.empty()) {
+      if (args.empty() || args.front() == "-h" || args.front() == "--help") {
         print_main_help(stdout);
         return exit_ok;
       }

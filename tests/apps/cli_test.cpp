@@ -15,7 +15,8 @@ TEST(Cli, HelpAndVersion) {
   EXPECT_EQ(r.status, 0);
   EXPECT_NE(r.out.find("run SCENE.toml"), std::string::npos);
   EXPECT_NE(r.out.find("resume DIR"), std::string::npos);
-  for (const char* command : {"run --help", "resume --help", "check -h", "help run"}) {
+  for (const char* command :
+       {"run --help", "resume --help", "check -h", "help run", "help", "help --help"}) {
     r = run_quicksand(command, dir);
     EXPECT_EQ(r.status, 0) << command;
     EXPECT_NE(r.out.find("usage: quicksand"), std::string::npos) << command;
