@@ -302,5 +302,37 @@ TEST(SolverKernel, ThreadedKernelsAreBitIdenticalForOneToFourThreadsUnderLoad) {
   }
 }
 
+// Warm starts carry forces, not impulses (eq. 13: v = v_free + dt w R_prev), so they stay exact
+// when the time step changes, as the experiments' adaptive step (docs/experiments.md eq. E5)
+// makes it do every step. On a settled pile at rest, with the default kernel and tolerance, the
+// step after dt falls from 0.01 to 0.0025 needs no more sweeps than a step at the old dt
+// (measured 1 and 1). The other side: a warm start that carried the last step's impulses R dt_old
+// as if they were R dt_new (the stored forces times 4) needs thousands (measured 2952), a cold
+// start (forces cleared) as many (2417). (At eps = 1e-8 a change of dt does cost sweeps: the
+// force that closes a residual gap g in one step, m g / dt^2, changes with dt.)
+TEST(SolverKernel, WarmStartSurvivesATimeStepChange) {
+  const World pile = test::settled_periodic_pile(SolverSettings{});
+  auto sweeps_of_one_step = [&](double dt, double scale) {
+    World w = pile;
+    w.mutable_def().solver.dt = dt;
+    w.mutable_def().solver.tolerance = 1e-4;
+    for (ContactMemory& c : w.mutable_state().contacts) {
+      c.normal_force *= scale;
+      c.tangential_force *= scale;
+      c.rolling_torque *= scale;
+    }
+    w.step();
+    EXPECT_FALSE(w.last_stats().hit_cap);
+    return w.last_stats().sweeps;
+  };
+  const int same = sweeps_of_one_step(0.01, 1.0);
+  const int changed = sweeps_of_one_step(0.0025, 1.0);
+  const int impulses = sweeps_of_one_step(0.0025, 4.0);
+  const int cold = sweeps_of_one_step(0.0025, 0.0);
+  EXPECT_LE(changed, same + 2) << "same dt " << same << ", dt / 4 " << changed;
+  EXPECT_GE(impulses, 20 * changed) << "forces " << changed << ", impulses " << impulses;
+  EXPECT_GE(cold, 20 * changed) << "warm " << changed << ", cold " << cold;
+}
+
 }  // namespace
 }  // namespace qs
