@@ -16,6 +16,9 @@ OUT/sensitivity.md and OUT/sensitivity.csv with one line per row:
     E11) at F_d = F_thr + 0.5 F_c, interpolated linearly in F_d between the row's forces, from its
     runs' summary.json.
 
+and OUT/per_force.md with one line per row and force: w/w_T, the plateau velocity (of the runs
+that have one) and the bonds broken, means with the probable error over the row's runs.
+
 A row whose overrides are all penetration keys reuses the base row's samples (copied, with their
 completion markers, so the study only runs the penetrations). Studies resume: run the script again
 after an interruption. --table-only writes the tables from what is there, running nothing.
@@ -154,6 +157,29 @@ def summarize(out, name):
     return row
 
 
+def per_force(out, name):
+    """Lines of the per-force table of one row: w/w_T, the plateau velocity and the bonds broken,
+    means with the probable error over the row's runs at each force (all densities together)."""
+    runs_csv = os.path.join(out, name, "runs.csv")
+    if not os.path.exists(runs_csv):
+        return []
+    by_force = {}
+    for r in csv.DictReader(open(runs_csv, newline="")):
+        by_force.setdefault(float(r["force_over_cohesion"]), []).append(r)
+    lines = []
+    for force in sorted(by_force):
+        runs = by_force[force]
+        plateau = [float(r["average_velocity"]) for r in runs
+                   if r["has_plateau"] in ("1", "true") and r["average_velocity"] not in ("", "null")]
+        depth = mean_error([float(r["depth_weight_fraction"]) for r in runs])
+        velocity = mean_error(plateau)
+        broken = mean_error([float(r["bonds_broken"]) for r in runs])
+        lines.append("| %s | %g | %s | %s | %d/%d | %s |" % (
+            name, force, fmt(*depth), fmt(*velocity, d=2) if plateau else "–", len(plateau), len(runs),
+            fmt(*broken, d=1)))
+    return lines
+
+
 def fmt(x, e=None, d=3):
     if x is None or (isinstance(x, float) and math.isnan(x)):
         return "–"
@@ -184,6 +210,12 @@ def write_tables(out, rows):
         ]) + " |")
     with open(os.path.join(out, "sensitivity.md"), "w") as f:
         f.write("\n".join(lines) + "\n")
+    forces = ["| row | F_d/F_c | w/w_T | v_avg (runs with a plateau) | plateaus | bonds broken |",
+              "|---|---|---|---|---|---|"]
+    for r in rows:
+        forces += per_force(out, r["row"])
+    with open(os.path.join(out, "per_force.md"), "w") as f:
+        f.write("\n".join(forces) + "\n")
     keys = sorted({k for r in rows for k in r})
     with open(os.path.join(out, "sensitivity.csv"), "w", newline="") as f:
         w = csv.DictWriter(f, fieldnames=keys)
