@@ -51,6 +51,7 @@ ROWS = [
     ("N_4000", "4000 grains, width 40 (2 seeds, 4 forces)",
      ["deposition.grains=4000", "deposition.width=40.0", "study.seeds=2", "study.forces=[0.4, 0.8, 1.6, 2.5]"]),
     ("Bo_400", "settling Bo = 400", ["settling.bond_number=400"]),
+    ("Bo_500", "settling Bo = 500", ["settling.bond_number=500"]),
     ("Bo_1000", "settling Bo = 1000", ["settling.bond_number=1000"]),
     ("step_0.05", "step fraction 0.05", ["penetration.step_fraction=0.05"]),
     ("tol_1e-6", "penetration tolerance 1e-6", ["penetration.tolerance=1e-6"]),
