@@ -93,21 +93,28 @@ def mean_error(values):
     return m, math.sqrt(var) / math.sqrt(n - 1)
 
 
+def runs_by_force(folder):
+    """The rows of folder/runs.csv grouped by F_d/F_c ({} when there is no table)."""
+    runs_csv = os.path.join(folder, "runs.csv")
+    by_force = {}
+    if os.path.exists(runs_csv):
+        for row in csv.DictReader(open(runs_csv, newline="")):
+            by_force.setdefault(float(row["force_over_cohesion"]), []).append(row)
+    return by_force
+
+
 def shares_at(folder, force):
     """Energy shares at `force`, interpolated between the forces the runs have (mean over seeds)."""
     by_force = {}
-    runs_csv = os.path.join(folder, "runs.csv")
-    if not os.path.exists(runs_csv):
-        return None
-    for row in csv.DictReader(open(runs_csv, newline="")):
-        path = os.path.join(folder, row["run_dir"], "summary.json")
-        try:
-            s = json.load(open(path))
-        except OSError:
-            continue
-        if "energy" not in s:
-            continue
-        by_force.setdefault(float(row["force_over_cohesion"]), []).append(s["energy"]["shares"])
+    for f, runs in runs_by_force(folder).items():
+        for row in runs:
+            path = os.path.join(folder, row["run_dir"], "summary.json")
+            try:
+                s = json.load(open(path))
+            except OSError:
+                continue
+            if "energy" in s:
+                by_force.setdefault(f, []).append(s["energy"]["shares"])
     if not by_force or math.isnan(force):
         return None
     forces = sorted(by_force)
@@ -161,12 +168,7 @@ def summarize(out, name):
 def per_force(out, name):
     """Lines of the per-force table of one row: w/w_T, the plateau velocity and the bonds broken,
     means with the probable error over the row's runs at each force (all densities together)."""
-    runs_csv = os.path.join(out, name, "runs.csv")
-    if not os.path.exists(runs_csv):
-        return []
-    by_force = {}
-    for r in csv.DictReader(open(runs_csv, newline="")):
-        by_force.setdefault(float(r["force_over_cohesion"]), []).append(r)
+    by_force = runs_by_force(os.path.join(out, name))
     lines = []
     for force in sorted(by_force):
         runs = by_force[force]
