@@ -175,6 +175,7 @@ PenetrationRun start_penetration(const World& sample, const PenetrationParams& p
   if (p.fluid_viscosity != sample.model().def.fluid_viscosity) {
     world.set_fluid_viscosity(p.fluid_viscosity);
   }
+  if (std::isfinite(p.bond_time)) world.mutable_def().bond_time = p.bond_time;
   run.initial_bonds = bond_sites(world);
   r.bonds_initial = static_cast<int>(run.initial_bonds.size());
   const int intruder = add_intruder(world, p.intruder);

@@ -180,6 +180,29 @@ TEST(Penetration, BondsBreakInAChannelAroundThePath) {
   EXPECT_GT(fraction, 0.85) << inside << " of " << r.broken_bond_sites.size();
 }
 
+// With a finite tau_bond (penetration.bond_time) a grain-grain contact that stays closed that long
+// during the run bonds; one closed for less does not, and the intruder never does (can_bond false).
+// A bond time longer than the run forms none: the default (infinite) is the limit of that case.
+TEST(Penetration, BondTimeLetsLastingContactsBondDuringTheRun) {
+  PenetrationParams p = test_params(3.0);
+  p.max_time = 1.0;
+  p.bond_time = 0.05;
+  const PenetrationResult fast_bonds = run_penetration(small_sample(), p);
+  EXPECT_GT(fast_bonds.bonds_formed, 0);
+  const auto intruder = static_cast<std::uint32_t>(fast_bonds.intruder);
+  int lasting_intruder_contacts = 0;
+  for (const ContactMemory& c : fast_bonds.world.state().contacts) {
+    const bool with_intruder = c.a == intruder || c.b == intruder;
+    if (with_intruder) {
+      EXPECT_FALSE(c.bonded);
+      lasting_intruder_contacts += c.closed_time >= p.bond_time ? 1 : 0;
+    }
+  }
+  EXPECT_GT(lasting_intruder_contacts, 0);  // so the check above had something to refuse
+  p.bond_time = 2.0;                        // longer than the run
+  EXPECT_EQ(run_penetration(small_sample(), p).bonds_formed, 0);
+}
+
 // Pulled out from where the small force left it, with every closed contact re-bonded (the
 // intruder's too, the default): the restored network holds far more than the drive (it yields
 // by rolling at its bonds rather than by breaking them, so the pull can stay below F_c).

@@ -5,6 +5,7 @@
 
 #include <chrono>
 #include <cstdint>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -45,6 +46,9 @@ struct PenetrationParams {
   double fluid_viscosity = 0.0;   // Stokes drag eta on every disc (section 5); 0 = off
   // The solver's global criterion eq. (14) during the run; 0 keeps the sample's.
   double tolerance = 0.0;
+  // tau_bond during the run (time): a grain-grain contact closed this long bonds (docs/theory.md
+  // section 3.2). Infinite (the default): no bond forms during a penetration.
+  double bond_time = std::numeric_limits<double>::infinity();
   PlateauParams plateau;
 };
 
