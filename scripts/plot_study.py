@@ -6,7 +6,8 @@ usage: /usr/bin/python3 scripts/plot_study.py REPORT_DIR
 Reads REPORT_DIR/summary.json and the fig*.csv that `qs_analyze RUNS.csv --out REPORT_DIR` wrote,
 draws Fig. 1-4 of Kadau, Andrade & Herrmann, Granular Matter 2011 [QS11] as PNG and SVG, and
 writes REPORT_DIR/index.html: self-contained (PNG embedded as base64), the paper's numbers beside
-quicksand's, the parameters (REPORT_DIR/parameters.json if present) and links to the raw tables.
+quicksand's, the parameters (REPORT_DIR/parameters.json if present) and links to the raw tables,
+and REPORT_DIR/comparison.md: the same side-by-side table and fits per density as text.
 
 Fig. 1 (sample snapshots) is taken from REPORT_DIR/fig1a.png and fig1b.png when another step
 drew them; without them it is skipped with a note. Any REPORT_DIR/penetration*.png (snapshots of
@@ -728,7 +729,7 @@ def flatten(prefix, value, out):
         out.append((prefix, json.dumps(value) if not isinstance(value, str) else value))
 
 
-def density_table(rep):
+def density_rows(rep):
     head = ("density", "ν", "runs", "seeds", "forces with plateau", "F_thr/F_c (power law)", "θ", "θ ±5 % spread",
             "θ regression σ", "F_thr/F_c (parabola, fixed)", "F_thr/F_c (parabola, free)", "vertex v*", "notes")
     rows = []
@@ -744,9 +745,45 @@ def density_table(rep):
             fmt(fx["threshold_force_over_cohesion"], fx["threshold_error"]) if fx else "—",
             fmt(fr["threshold_force_over_cohesion"], fr["threshold_error"]) if fr else "—",
             fmt(fr["vertex_velocity"], fr["vertex_velocity_error"], 4) if fr else "—",
-            "; ".join(d["notes"]) + ("; F_thr on the scan edge" if p and p["threshold_at_scan_edge"] else ""),
+            "; ".join(list(d["notes"]) + (["F_thr on the scan edge"] if p and p["threshold_at_scan_edge"] else [])),
         ))
-    return html_table(head, rows)
+    return head, rows
+
+
+def markdown_table(head, rows):
+    def cell(c):
+        return str(c).replace("|", "\\|").replace("\n", " ")
+    out = ["| " + " | ".join(cell(h) for h in head) + " |", "|" + "---|" * len(head)]
+    out += ["| " + " | ".join(cell(c) for c in r) + " |" for r in rows]
+    return "\n".join(out)
+
+
+COMPARISON_HEAD = ("quantity", "paper", "quicksand", "agrees?")
+
+
+def write_comparison(rep):
+    """REPORT_DIR/comparison.md: the side-by-side table and the fits per density, as text."""
+    s = rep.summary
+    lines = [
+        "# The paper's numbers beside quicksand's",
+        "",
+        "From `%s` (%d runs), by scripts/plot_study.py; the same tables as index.html. Errors are the "
+        "probable error over samples for averages, least-squares standard errors for fit parameters, "
+        "and for θ the larger of the ±5 %% threshold spread and the regression error (docs/analysis.md)."
+        % (s["inputs"]["runs_csv"], s["inputs"]["runs"]),
+        "",
+        markdown_table(COMPARISON_HEAD, comparison_rows(rep)),
+        "",
+        "## Fits per density",
+        "",
+        markdown_table(*density_rows(rep)),
+        "",
+    ]
+    path = os.path.join(rep.folder, "comparison.md")
+    with open(path + ".tmp", "w") as f:
+        f.write("\n".join(lines))
+    os.replace(path + ".tmp", path)
+    return path
 
 
 def html_table(head, rows):
@@ -786,9 +823,9 @@ def write_index(rep):
         "<p>Errors are the probable error over samples (σ/√(n−1)) for averages, least-squares standard "
         "errors for fit parameters, and for θ the larger of the ±5 % threshold spread and the regression "
         "error (docs/analysis.md). “Agrees” applies the test named in brackets; it is not tuned.</p>",
-        html_table(("quantity", "paper", "quicksand", "agrees?"), comparison_rows(rep)),
+        html_table(COMPARISON_HEAD, comparison_rows(rep)),
         "<h2>Fits per density</h2>",
-        density_table(rep),
+        html_table(*density_rows(rep)),
         "<h2>Figures</h2>",
     ]
     for title, png, svg, caption in rep.figures:
@@ -835,7 +872,7 @@ def write_index(rep):
     flatten("", s["options"], flat)
     parts.append("<p>Analysis options:</p>" + html_table(("option", "value"), flat))
     parts.append("<h2>Raw data</h2><ul>")
-    links = ["summary.json", "fig2_depth.csv", "fig2_collapse.csv", "fig3_force_velocity.csv", "fig4_powerlaw.csv"]
+    links = ["summary.json", "comparison.md", "fig2_depth.csv", "fig2_collapse.csv", "fig3_force_velocity.csv", "fig4_powerlaw.csv"]
     for extra in ("../runs.csv", "../samples.csv", "parameters.json"):
         if os.path.exists(os.path.join(rep.folder, extra)):
             links.append(extra)
@@ -865,6 +902,7 @@ def main(argv):
     figure_energy(rep)
     figure_shear(rep)
     path = write_index(rep)
+    write_comparison(rep)
     print("plot_study.py: %d figures, %s" % (len(rep.figures), path))
     for note in rep.notes:
         print("plot_study.py: " + note)

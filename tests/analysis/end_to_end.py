@@ -114,6 +114,12 @@ def main():
     check(page.count("data:image/png;base64,") >= 6, "index.html embeds the figures and snapshots", failures)
     check("grains.count" in page, "index.html lists parameters.json", failures)
     check("0.428 – 0.451" in page, "index.html has the paper's numbers", failures)
+    # comparison.md: the same side-by-side table as text, one row per quantity of index.html.
+    with open(os.path.join(report, "comparison.md")) as f:
+        text = f.read()
+    check("| ν_max over seeds (after settling) | 0.428 – 0.451 |" in text, "comparison.md has the paper's numbers", failures)
+    tables = page[page.index("<h2>The paper's numbers"):page.index("<h2>Figures</h2>")]
+    check(text.count("\n| ") == tables.count("<tr>"), "comparison.md has every row of index.html's two tables", failures)
 
     with open(os.path.join(report, "summary.json")) as f:
         summary = json.load(f)
