@@ -7,7 +7,7 @@ Reads REPORT_DIR/summary.json and the fig*.csv that `qs_analyze RUNS.csv --out R
 draws Fig. 1-4 of Kadau, Andrade & Herrmann, Granular Matter 2011 [QS11] as PNG and SVG, and
 writes REPORT_DIR/index.html: self-contained (PNG embedded as base64), the paper's numbers beside
 quicksand's, the parameters (REPORT_DIR/parameters.json if present) and links to the raw tables,
-and REPORT_DIR/comparison.md: the same side-by-side table and fits per density as text.
+and REPORT_DIR/comparison.md: the same side-by-side table, fits per density and notes as text.
 
 Fig. 1 (sample snapshots) is taken from REPORT_DIR/fig1a.png and fig1b.png when another step
 drew them; without them it is skipped with a note. Any REPORT_DIR/penetration*.png (snapshots of
@@ -762,7 +762,7 @@ COMPARISON_HEAD = ("quantity", "paper", "quicksand", "agrees?")
 
 
 def write_comparison(rep):
-    """REPORT_DIR/comparison.md: the side-by-side table and the fits per density, as text."""
+    """REPORT_DIR/comparison.md: the side-by-side table, the fits per density and the notes, as text."""
     s = rep.summary
     lines = [
         "# The paper's numbers beside quicksand's",
@@ -779,6 +779,8 @@ def write_comparison(rep):
         markdown_table(*density_rows(rep)),
         "",
     ]
+    if s.get("notes"):
+        lines += ["## Notes", ""] + ["- " + n for n in s["notes"]] + [""]
     path = os.path.join(rep.folder, "comparison.md")
     with open(path + ".tmp", "w") as f:
         f.write("\n".join(lines))

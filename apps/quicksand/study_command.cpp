@@ -78,6 +78,8 @@ int write_study_report(const fs::path& out, const qs::study::StudySpec& spec, in
   qs::analysis::ReportOptions options;
   qs::analysis::StudyReport r = qs::analysis::analyze_study(
       runs, std::span<const qs::analysis::SampleRecord>(samples), options);
+  for (std::string& note : qs::study::densities_left_out(spec, out / "densities.csv"))
+    r.notes.push_back(std::move(note));
   if (spec.extras.any()) {
     const auto table = [&](const char* name, auto read) {
       return fs::exists(out / name) ? read(out / name) : decltype(read(out / name)){};
@@ -179,6 +181,10 @@ int execute_study(const qs::study::StudySpec& spec, const fs::path& out, int job
     return exit_failure;
   }
   if (ranks.rank() != 0) return exit_ok;
+  if (talk) {
+    for (const std::string& note : outcome.unreached)
+      std::fprintf(stderr, "study: %s\n", note.c_str());
+  }
   if (talk && outcome.runs_found_complete > 0) {
     std::fprintf(stderr, "study: resumed: %d of %d runs were already complete\n",
                  outcome.runs_found_complete, outcome.runs);

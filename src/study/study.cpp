@@ -15,6 +15,7 @@
 #include "text/csv.h"
 #include "text/files.h"
 #include "text/json.h"
+#include "text/numbers.h"
 
 namespace qs::study {
 namespace fs = std::filesystem;
@@ -52,6 +53,29 @@ std::size_t count_rows(const fs::path& file, const std::string& header, bool run
 std::string densities_csv_header() {
   return text::csv_header(
       {"sample_seed", "density_label", "volume_fraction", "particles", "removed", "stable"});
+}
+
+// The bulk fraction each (seed, density label) of a densities table reached. Throws InputError
+// naming `name` and the line for a row that does not parse.
+struct DensityReached {
+  std::uint64_t seed = 0;
+  std::string label;
+  double volume_fraction = 0.0;
+};
+std::vector<DensityReached> parse_densities(const std::string& text, const std::string& name) {
+  std::vector<DensityReached> out;
+  for (const text::CsvRecord& row : text::read_csv(text)) {
+    if (row.line == 1) continue;  // the header
+    const auto seed = row.fields.size() == 6 ? text::parse_double(row.fields[0]) : std::nullopt;
+    const auto nu = row.fields.size() == 6 ? text::parse_double(row.fields[2]) : std::nullopt;
+    if (!seed || !nu || *seed < 0.0) {
+      throw io::InputError(name + " line " + std::to_string(row.line) +
+                           ": expected sample_seed, density_label, volume_fraction, particles, "
+                           "removed, stable");
+    }
+    out.push_back({static_cast<std::uint64_t>(*seed), row.fields[1], *nu});
+  }
+  return out;
 }
 
 text::Json sample_summary(std::uint64_t seed, const prep::PrepareReport& r, double nu_min,
@@ -127,12 +151,12 @@ text::Json run_summary(const experiments::PenetrationResult& r, const DensitySpe
   return j;
 }
 
-// The run of a density that the report shows animated: the first seed's at the first intruder
-// position and the largest force (the deepest penetration).
-bool is_viewed_run(const StudySpec& spec, std::uint64_t seed, std::size_t xi, std::size_t fi) {
+// Whether a run of the density's viewed seed (the first seed that reaches the density) is the one
+// the report shows animated: the first intruder position and the largest force (the deepest
+// penetration).
+bool is_viewed_run(const StudySpec& spec, std::size_t xi, std::size_t fi) {
   const auto largest = std::max_element(spec.forces.begin(), spec.forces.end());
-  return seed == spec.prepare.deposition.seed && xi == 0 &&
-         fi == static_cast<std::size_t>(largest - spec.forces.begin());
+  return xi == 0 && fi == static_cast<std::size_t>(largest - spec.forces.begin());
 }
 
 // Simulated time between two frames of a viewed run (the experiment commands' default).
@@ -161,7 +185,8 @@ experiments::PenetrationResult penetrate(const World& sample,
 }
 
 void penetration_task(const StudySpec& spec, const fs::path& out, const DensitySpec& d,
-                      std::uint64_t seed, std::size_t xi, std::size_t fi, const fs::path& folder) {
+                      std::uint64_t seed, std::size_t xi, std::size_t fi, bool viewed,
+                      const fs::path& folder) {
   World sample = read_sample(density_folder(out, seed, d));
   // Each run its own sweep-order stream, derived from (seed, density, position, force).
   std::uint64_t label_hash = 0;
@@ -172,7 +197,6 @@ void penetration_task(const StudySpec& spec, const fs::path& out, const DensityS
   experiments::PenetrationParams pp = spec.penetration;
   pp.force_over_cohesion = spec.forces[fi];
   pp.intruder.x_fraction = spec.intruder_x[xi];
-  const bool viewed = is_viewed_run(spec, seed, xi, fi);
   const experiments::PenetrationResult r = penetrate(sample, pp, folder, viewed);
 
   text::write_file_atomic(folder / io::series_file, experiments::series_csv(r));
@@ -335,13 +359,46 @@ bool run_task_intact(const fs::path& folder) {
 
 }  // namespace
 
+bool reaches_density(const DensitySpec& density, double volume_fraction) {
+  return density.removal != prep::Removal::to_target ||
+         volume_fraction <= density.target + target_slack;
+}
+
+std::string density_left_out_note(const DensitySpec& density, std::uint64_t seed,
+                                  double volume_fraction) {
+  char buffer[256];
+  std::snprintf(buffer, sizeof buffer,
+                "density %s: seed %llu left out, its sample stops at ν = %.3f with every loose "
+                "end removed, above the target %.3f + %.2f",
+                density.label.c_str(), static_cast<unsigned long long>(seed), volume_fraction,
+                density.target, target_slack);
+  return buffer;
+}
+
+std::vector<std::string> densities_left_out(const StudySpec& spec, const fs::path& densities_csv) {
+  std::vector<std::string> notes;
+  for (const DensityReached& r :
+       parse_densities(text::read_file(densities_csv), densities_csv.string())) {
+    for (const DensitySpec& d : spec.densities) {
+      if (d.label == r.label && !reaches_density(d, r.volume_fraction))
+        notes.push_back(density_left_out_note(d, r.seed, r.volume_fraction));
+    }
+  }
+  return notes;
+}
+
 fs::path extras_folder(const fs::path& out, std::uint64_t seed, const std::string& experiment) {
   return out / "extras" / ("seed_" + std::to_string(seed)) / experiment;
 }
 
 fs::path viewed_run_folder(const StudySpec& spec, const fs::path& out, const DensitySpec& d) {
   const double largest = *std::max_element(spec.forces.begin(), spec.forces.end());
-  return run_folder(out, d, spec.prepare.deposition.seed, 0, largest);
+  const std::uint64_t first = spec.prepare.deposition.seed;
+  for (int k = 0; k < spec.seeds; ++k) {
+    const fs::path folder = run_folder(out, d, first + static_cast<std::uint64_t>(k), 0, largest);
+    if (task_complete(folder)) return folder;
+  }
+  return run_folder(out, d, first, 0, largest);
 }
 
 fs::path sample_folder(const fs::path& out, std::uint64_t seed) {
@@ -396,20 +453,42 @@ StudyOutcome run_study(const StudySpec& spec, const fs::path& out, const StudyOp
     return outcome;
   }
 
+  // What each seed's samples reached: a density whose target a seed cannot reach gets no runs
+  // of that seed (reaches_density).
+  std::vector<DensityReached> reached;
+  for (const Task& t : samples) {
+    const fs::path rows = t.folder / "densities.row";
+    for (DensityReached& r :
+         parse_densities(densities_csv_header() + text::read_file(rows), rows.string()))
+      reached.push_back(std::move(r));
+  }
+  const auto stands_for = [&](const DensitySpec& d, std::uint64_t seed) {
+    for (const DensityReached& r : reached) {
+      if (r.seed != seed || r.label != d.label || reaches_density(d, r.volume_fraction)) continue;
+      outcome.unreached.push_back(density_left_out_note(d, seed, r.volume_fraction));
+      return false;
+    }
+    return true;
+  };
+
   std::vector<Task> runs;
   for (const DensitySpec& d : spec.densities) {
+    bool viewed_seed = true;  // the first seed that reaches the density
     for (int k = 0; k < spec.seeds; ++k) {
       const std::uint64_t seed = first + static_cast<std::uint64_t>(k);
+      if (!stands_for(d, seed)) continue;
       for (std::size_t xi = 0; xi < spec.intruder_x.size(); ++xi) {
         for (std::size_t fi = 0; fi < spec.forces.size(); ++fi) {
           const fs::path folder = run_folder(out, d, seed, xi, spec.forces[fi]);
+          const bool viewed = viewed_seed && is_viewed_run(spec, xi, fi);
           runs.push_back({fs::relative(folder, out).string(), folder,
-                          [&spec, &out, &d, seed, xi, fi](const fs::path& f) {
-                            penetration_task(spec, out, d, seed, xi, fi, f);
+                          [&spec, &out, &d, seed, xi, fi, viewed](const fs::path& f) {
+                            penetration_task(spec, out, d, seed, xi, fi, viewed, f);
                           },
                           run_task_intact});
         }
       }
+      viewed_seed = false;
     }
   }
   if (options.progress) {

@@ -65,11 +65,31 @@ struct StudyOptions {
 
 struct StudyOutcome {
   int samples = 0;
-  int runs = 0;
+  int runs = 0;  // run tasks of the grid, the ones left out (below) not counted
   int extras = 0;
   int runs_found_complete = 0;
   std::vector<std::string> failures;
+  std::vector<std::string> unreached;  // densities left out per seed (density_left_out_note)
 };
+
+// A pruned sample stands for its density's target when its bulk fraction lies within this of it.
+// Removal stops at the first fraction at or below the target, one grain (about 1/N of it) at a
+// time; a seed whose every loose end is gone above target + slack cannot reach it, and its runs
+// would repeat a denser sample's, so they are left out (docs/study.md).
+inline constexpr double target_slack = 0.01;
+
+// Whether a seed's sample of `density`, at bulk fraction `volume_fraction`, stands for it: always
+// for `max` and `min` (no target), else within target_slack above the target.
+bool reaches_density(const DensitySpec& density, double volume_fraction);
+
+// The sentence that says why a seed's runs at `density` are left out.
+std::string density_left_out_note(const DensitySpec& density, std::uint64_t seed,
+                                  double volume_fraction);
+
+// For a densities table (densities.csv, or a seed's densities.row under its header): the notes of
+// every (seed, density) of `spec` that was left out.
+std::vector<std::string> densities_left_out(const StudySpec& spec,
+                                            const std::filesystem::path& densities_csv);
 
 // Runs (or resumes) the study into `out`, then, on rank 0, gathers runs.csv and samples.csv (and
 // pullout.csv, shear.csv, drag.csv for the extras) in grid order (identical whatever the jobs,
@@ -86,7 +106,8 @@ std::filesystem::path run_folder(const std::filesystem::path& out, const Density
 std::filesystem::path extras_folder(const std::filesystem::path& out, std::uint64_t seed,
                                     const std::string& experiment);
 // The run of `density` that the report shows animated (its folder holds frames/ and view.html):
-// the first seed's at the first intruder position and the largest force.
+// at the first intruder position and the largest force, of the first seed that has it (a seed
+// can be left out of a density, reaches_density).
 std::filesystem::path viewed_run_folder(const StudySpec& spec, const std::filesystem::path& out,
                                         const DensitySpec& density);
 
