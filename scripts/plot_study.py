@@ -767,10 +767,11 @@ def write_comparison(rep):
     lines = [
         "# The paper's numbers beside quicksand's",
         "",
-        "From `%s` (%d runs), by scripts/plot_study.py; the same tables as index.html. Errors are the "
+        "From %s (%d runs), by scripts/plot_study.py; the same tables as index.html. Errors are the "
         "probable error over samples for averages, least-squares standard errors for fit parameters, "
         "and for θ the larger of the ±5 %% threshold spread and the regression error (docs/analysis.md)."
-        % (s["inputs"]["runs_csv"], s["inputs"]["runs"]),
+        % ("`%s`" % s["inputs"]["runs_csv"] if s["inputs"]["runs_csv"] else "the study's runs.csv",
+           s["inputs"]["runs"]),
         "",
         markdown_table(COMPARISON_HEAD, comparison_rows(rep)),
         "",
