@@ -141,8 +141,9 @@ bool print_command_help(const std::string& command, std::FILE* to) {
         "runs.csv, samples.csv and report/ (summary.json, figure tables, PNG and SVG\n"
         "figures, index.html with one animated penetration per density). reproduce runs an\n"
         "embedded preset: quick (the default, at most 20 minutes on two cores), standard\n"
-        "(three densities, eleven forces, examples/study_standard.toml) or paper\n"
-        "(examples/study_paper.toml); their costs are in docs/fidelity.md.\n",
+        "(three seeds, three densities, eleven forces, examples/study_standard.toml; about an\n"
+        "hour on two cores) or paper (examples/study_paper.toml); their costs are in\n"
+        "docs/fidelity.md. A seed whose sample cannot reach a density is left out of it.\n",
         to);
     return true;
   }
