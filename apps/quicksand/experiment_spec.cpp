@@ -14,12 +14,6 @@ namespace {
 
 const Range non_negative = Range::non_negative();
 const Range positive = Range::positive();
-// A time that may be infinite ("never"), such as tau_bond.
-const Range positive_or_never = [] {
-  Range r = Range::positive();
-  r.allow_infinite = true;
-  return r;
-}();
 
 void read_time_step(TableReader& t, qs::experiments::TimeStepParams& p) {
   p.dt_max = t.number("dt_max", p.dt_max, positive);
@@ -122,7 +116,7 @@ void read_penetration_keys(TableReader& pen, qs::experiments::PenetrationParams&
   p.record_interval = pen.number("record_interval", p.record_interval, positive);
   p.fluid_viscosity = pen.number("fluid_viscosity", p.fluid_viscosity, non_negative);
   p.tolerance = pen.number("tolerance", p.tolerance, non_negative);
-  p.bond_time = pen.number("bond_time", p.bond_time, positive_or_never);
+  p.bond_time = pen.number("bond_time", p.bond_time, Range::positive_or_infinite());
   read_time_step(pen, p.time_step);
 }
 

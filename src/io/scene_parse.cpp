@@ -262,9 +262,7 @@ double read_material(TableReader r, WorldDef& w) {
   const std::string mode =
       r.choice("cohesion", "all_in_range", options({"all_in_range", "bonded"}));
   w.cohesion = mode == "bonded" ? CohesionMode::bonded : CohesionMode::all_in_range;
-  Range bond_range = Range::positive();
-  bond_range.allow_infinite = true;
-  w.bond_time = r.number("bond_time", infinity, bond_range);
+  w.bond_time = r.number("bond_time", infinity, Range::positive_or_infinite());
   if (std::isinf(w.bond_time)) w.bond_time = 1e300;  // the engine's "never"
   r.finish();
   return density;

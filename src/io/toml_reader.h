@@ -43,6 +43,10 @@ struct Range {
   bool hi_open = false;
   bool allow_infinite = false;
   static Range positive() { return {0.0, std::numeric_limits<double>::infinity(), true}; }
+  // > 0, and `inf` too: a time that may be "never" (tau_bond).
+  static Range positive_or_infinite() {
+    return {0.0, std::numeric_limits<double>::infinity(), true, false, true};
+  }
   static Range non_negative() { return {0.0, std::numeric_limits<double>::infinity()}; }
   static Range any() { return {}; }
   bool contains(double x) const;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <set>
 
 #include "analysis/runs_table.h"
 #include "io/checkpoint.h"
@@ -74,6 +75,24 @@ std::vector<DensityReached> parse_densities(const std::string& text, const std::
                            "removed, stable");
     }
     out.push_back({static_cast<std::uint64_t>(*seed), row.fields[1], *nu});
+  }
+  return out;
+}
+
+// The (density label, seed) pairs of `reached` that do not stand for their density of `spec`
+// (reaches_density), with the note that says so for each, in the table's order.
+struct LeftOut {
+  std::vector<std::string> notes;
+  std::set<std::pair<std::string, std::uint64_t>> pairs;
+};
+LeftOut left_out(const StudySpec& spec, const std::vector<DensityReached>& reached) {
+  LeftOut out;
+  for (const DensityReached& r : reached) {
+    for (const DensitySpec& d : spec.densities) {
+      if (d.label != r.label || reaches_density(d, r.volume_fraction)) continue;
+      out.notes.push_back(density_left_out_note(d, r.seed, r.volume_fraction));
+      out.pairs.insert({d.label, r.seed});
+    }
   }
   return out;
 }
@@ -376,15 +395,8 @@ std::string density_left_out_note(const DensitySpec& density, std::uint64_t seed
 }
 
 std::vector<std::string> densities_left_out(const StudySpec& spec, const fs::path& densities_csv) {
-  std::vector<std::string> notes;
-  for (const DensityReached& r :
-       parse_densities(text::read_file(densities_csv), densities_csv.string())) {
-    for (const DensitySpec& d : spec.densities) {
-      if (d.label == r.label && !reaches_density(d, r.volume_fraction))
-        notes.push_back(density_left_out_note(d, r.seed, r.volume_fraction));
-    }
-  }
-  return notes;
+  return left_out(spec, parse_densities(text::read_file(densities_csv), densities_csv.string()))
+      .notes;
 }
 
 fs::path extras_folder(const fs::path& out, std::uint64_t seed, const std::string& experiment) {
@@ -396,7 +408,7 @@ fs::path viewed_run_folder(const StudySpec& spec, const fs::path& out, const Den
   const std::uint64_t first = spec.prepare.deposition.seed;
   for (int k = 0; k < spec.seeds; ++k) {
     const fs::path folder = run_folder(out, d, first + static_cast<std::uint64_t>(k), 0, largest);
-    if (task_complete(folder)) return folder;
+    if (fs::exists(folder / "view.html")) return folder;
   }
   return run_folder(out, d, first, 0, largest);
 }
@@ -462,21 +474,15 @@ StudyOutcome run_study(const StudySpec& spec, const fs::path& out, const StudyOp
          parse_densities(densities_csv_header() + text::read_file(rows), rows.string()))
       reached.push_back(std::move(r));
   }
-  const auto stands_for = [&](const DensitySpec& d, std::uint64_t seed) {
-    for (const DensityReached& r : reached) {
-      if (r.seed != seed || r.label != d.label || reaches_density(d, r.volume_fraction)) continue;
-      outcome.unreached.push_back(density_left_out_note(d, seed, r.volume_fraction));
-      return false;
-    }
-    return true;
-  };
+  const LeftOut left = left_out(spec, reached);
+  outcome.unreached = left.notes;
 
   std::vector<Task> runs;
   for (const DensitySpec& d : spec.densities) {
     bool viewed_seed = true;  // the first seed that reaches the density
     for (int k = 0; k < spec.seeds; ++k) {
       const std::uint64_t seed = first + static_cast<std::uint64_t>(k);
-      if (!stands_for(d, seed)) continue;
+      if (left.pairs.count({d.label, seed}) != 0) continue;
       for (std::size_t xi = 0; xi < spec.intruder_x.size(); ++xi) {
         for (std::size_t fi = 0; fi < spec.forces.size(); ++fi) {
           const fs::path folder = run_folder(out, d, seed, xi, spec.forces[fi]);

@@ -180,9 +180,10 @@ TEST(Penetration, BondsBreakInAChannelAroundThePath) {
   EXPECT_GT(fraction, 0.85) << inside << " of " << r.broken_bond_sites.size();
 }
 
-// With a finite tau_bond (penetration.bond_time) a grain-grain contact that stays closed that long
-// during the run bonds; one closed for less does not, and the intruder never does (can_bond false).
+// With a finite tau_bond (penetration.bond_time) grain-grain contacts that stay closed that long
+// during the run bond, and the intruder's never do (can_bond false), though some lasted as long.
 // A bond time longer than the run forms none: the default (infinite) is the limit of that case.
+// (The bond clock itself is tested on a pair, qs_bonds_tests.)
 TEST(Penetration, BondTimeLetsLastingContactsBondDuringTheRun) {
   PenetrationParams p = test_params(3.0);
   p.max_time = 1.0;

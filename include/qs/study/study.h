@@ -106,8 +106,8 @@ std::filesystem::path run_folder(const std::filesystem::path& out, const Density
 std::filesystem::path extras_folder(const std::filesystem::path& out, std::uint64_t seed,
                                     const std::string& experiment);
 // The run of `density` that the report shows animated (its folder holds frames/ and view.html):
-// at the first intruder position and the largest force, of the first seed that has it (a seed
-// can be left out of a density, reaches_density).
+// at the first intruder position and the largest force, of the first seed whose run wrote its
+// page (the first seed that reaches the density, reaches_density).
 std::filesystem::path viewed_run_folder(const StudySpec& spec, const std::filesystem::path& out,
                                         const DensitySpec& density);
 
