@@ -2,6 +2,7 @@
 // mixing of its sweeps (anderson.cpp).
 #pragma once
 
+#include <chrono>
 #include <vector>
 
 #include "colouring.h"
@@ -20,10 +21,11 @@ struct ColouredRun {
 // One coloured sweep by worker `thread`: a fresh random colour order (unless `reorder` is
 // false), each colour's blocks split between the workers, one barrier per colour (none with one
 // thread). Returns the eq. (14) sums, added per fixed block in block order (the same for every
-// thread count).
+// thread count). With `waited`, adds to it the time this worker spent at the barriers.
 template <bool kRolling, bool kCorrection>
 SweepSums coloured_sweep(const ColouredRun& run, int thread, Barrier* barrier, int sweep,
-                         bool reorder, std::vector<std::uint32_t>& colour_order, Rng& rng) {
+                         bool reorder, std::vector<std::uint32_t>& colour_order, Rng& rng,
+                         std::chrono::steady_clock::duration* waited = nullptr) {
   Workspace& ws = *run.ws;
   const SolverSettings& settings = *run.settings;
   const int colours = static_cast<int>(ws.begin.size()) - 1;
@@ -61,10 +63,32 @@ SweepSums coloured_sweep(const ColouredRun& run, int thread, Barrier* barrier, i
         sums[b] = s;
       }
     }
-    if (barrier != nullptr) barrier->arrive_and_wait();
+    if (barrier == nullptr) continue;
+    if (waited == nullptr) {
+      barrier->arrive_and_wait();
+    } else {
+      const auto start = std::chrono::steady_clock::now();
+      barrier->arrive_and_wait();
+      *waited += std::chrono::steady_clock::now() - start;
+    }
   }
   return total_of(std::span<const SweepSums>(sums, block_count));
 }
+
+// The guard of the threaded coloured solve against a busy machine (kernel_coloured.cpp): when
+// thread 0 has spent more than stall_fraction of a solve's first stall_sweeps sweeps or more
+// waiting at the barriers, the solve goes on on thread 0 alone, and so do the calling thread's
+// next serial_solves solves before threads are tried again. Any thread count gives the same bits,
+// so the guard changes the wall time only.
+constexpr int stall_sweeps = 4;
+constexpr double stall_fraction = 0.5;
+constexpr int serial_solves = 32;
+// Solves of the calling thread that the guard moved to one thread.
+std::uint64_t coloured_fallbacks();
+// Tests: with sweep > 0, every threaded solve of the calling thread that is not done after
+// `sweep` sweeps falls back one sweep later (and the next solves are not held on one thread); 0
+// restores the measurement.
+void force_coloured_fallback(int sweep);
 
 // The coloured solve with Anderson-mixed sweeps (anderson.cpp), on one thread; draws the colour
 // orders from `rng`.

@@ -4,29 +4,67 @@
 // between `threads` workers. With `anderson` > 0 the sweeps are Anderson-mixed on one thread
 // (anderson.cpp).
 #include <algorithm>
+#include <atomic>
+#include <chrono>
 
 #include "coloured.h"
 
 namespace qs::detail {
 namespace {
 
+thread_local std::uint64_t fallbacks = 0;    // coloured_fallbacks()
+thread_local int serial_solves_left = 0;     // solves still held on one thread by the guard
+thread_local int forced_fallback_sweep = 0;  // force_coloured_fallback()
+
+// Thread 0's measure of a threaded solve: time at the barriers against time in all.
+struct StallMeter {
+  std::chrono::steady_clock::time_point start = std::chrono::steady_clock::now();
+  std::chrono::steady_clock::duration waited{};
+  bool stalled(int sweeps_done) const {
+    if (forced_fallback_sweep > 0) return sweeps_done >= forced_fallback_sweep;
+    if (sweeps_done < stall_sweeps) return false;
+    const std::chrono::duration<double> total = std::chrono::steady_clock::now() - start;
+    return std::chrono::duration<double>(waited).count() > stall_fraction * total.count();
+  }
+};
+
 // The sweep loop of one worker. Every worker holds a copy of the generator and draws the same
 // colour orders, so they agree without talking; each decides convergence from the same block
 // sums in the same (block) order, so they stop together. A colour's rows share no movable body,
 // so splitting a colour between threads cannot change any number: the result is the same for
 // every thread count, and the residual is summed per fixed block, in block order.
+// The guard (coloured.h): before sweep s thread 0 may write s into `serial_after`; every
+// worker reads it after the last barrier of sweep s, which makes the write visible to all, so
+// they all see it at the same sweep; then the other workers return (their result is not used)
+// and thread 0 goes on alone. A worker that reads it early sees a later sweep than its own.
 template <bool kRolling, bool kCorrection>
 SolveResult run_coloured(const ColouredRun& run, int thread, Barrier* barrier, Rng rng,
-                         Rng* rng_out) {
+                         Rng* rng_out, std::atomic<int>& serial_after) {
   const SolverSettings& settings = *run.settings;
   std::vector<std::uint32_t> colour_order;
   SolveResult result;
+  ColouredRun alone = run;
+  alone.threads = 1;
+  const ColouredRun* current = &run;
+  StallMeter meter;
   for (int sweep = 1; sweep <= settings.max_sweeps; ++sweep) {
+    const bool measure = thread == 0 && barrier != nullptr;
+    if (measure && serial_after.load(std::memory_order_relaxed) == 0 && meter.stalled(sweep - 1))
+      serial_after.store(sweep, std::memory_order_relaxed);
     const SweepSums total =
-        coloured_sweep<kRolling, kCorrection>(run, thread, barrier, sweep, true, colour_order, rng);
+        coloured_sweep<kRolling, kCorrection>(*current, thread, barrier, sweep, true, colour_order,
+                                              rng, measure ? &meter.waited : nullptr);
     if (converged(settings, sweep, total, result)) {
       if (rng_out != nullptr) *rng_out = rng;
       return result;
+    }
+    if (barrier != nullptr) {
+      const int after = serial_after.load(std::memory_order_relaxed);
+      if (after != 0 && after <= sweep) {
+        if (thread != 0) return result;
+        current = &alone;
+        barrier = nullptr;
+      }
     }
   }
   result.hit_cap = true;
@@ -46,15 +84,34 @@ SolveResult solve_coloured(Workspace& ws, const SolverSettings& settings, double
     run.threads = 1;
     return solve_coloured_anderson<kRolling, kCorrection>(run, rng);
   }
+  if (run.threads > 1 && serial_solves_left > 0) {
+    --serial_solves_left;
+    run.threads = 1;
+  }
   // Every worker starts from the same generator; thread 0 hands its end state back.
   const Rng start = rng;
-  return run_on_threads(run.threads, [&](int thread, Barrier* barrier) {
+  std::atomic<int> serial_after{0};
+  SolveResult result = run_on_threads(run.threads, [&](int thread, Barrier* barrier) {
     return run_coloured<kRolling, kCorrection>(run, thread, barrier, start,
-                                               thread == 0 ? &rng : nullptr);
+                                               thread == 0 ? &rng : nullptr, serial_after);
   });
+  if (serial_after.load(std::memory_order_relaxed) != 0) {
+    ++fallbacks;
+    if (forced_fallback_sweep == 0) serial_solves_left = serial_solves;
+  }
+  return result;
 }
 
 }  // namespace
+
+std::uint64_t coloured_fallbacks() {
+  return fallbacks;
+}
+
+void force_coloured_fallback(int sweep) {
+  forced_fallback_sweep = sweep;
+  serial_solves_left = 0;
+}
 
 SolveResult solve_rows_colored(std::span<ContactRow> rows, std::span<BodyVelocity> velocity,
                                const SolverSettings& settings, double friction, bool rolling,

@@ -9,6 +9,7 @@
 #include <thread>
 #include <vector>
 
+#include "engine/coloured.h"
 #include "scenes.h"
 
 namespace qs {
@@ -212,6 +213,29 @@ TEST(SolverKernel, ColouredKernelIsBitIdenticalForAnyThreadCount) {
   const std::uint64_t one = run(1);
   EXPECT_EQ(one, run(2));
   EXPECT_EQ(one, run(3));
+}
+
+// The coloured kernel's guard against a busy machine (src/engine/coloured.h): a threaded solve
+// that goes on on thread 0 alone after its second sweep, the other workers leaving, gives the
+// bits of one thread; the fallback count says that the guard's path ran.
+TEST(SolverKernel, ColouredKernelFallingBackToOneThreadKeepsTheBits) {
+  auto run = [](int threads) {
+    SolverSettings s;
+    s.tolerance = 1e-5;
+    s.kernel = SolverKernel::colored;
+    s.threads = threads;
+    s.relaxation = 1.2;
+    return hash_after_cohesive_fall(s, 11);
+  };
+  const std::uint64_t one = run(1);
+  const std::uint64_t before = detail::coloured_fallbacks();
+  detail::force_coloured_fallback(2);
+  const std::uint64_t two = run(2);
+  const std::uint64_t three = run(3);
+  detail::force_coloured_fallback(0);
+  EXPECT_EQ(one, two);
+  EXPECT_EQ(one, three);
+  EXPECT_GT(detail::coloured_fallbacks(), before);
 }
 
 // Domains share no movable body and the sums are added per domain in domain order: for a given
