@@ -199,39 +199,33 @@ std::uint64_t hash_after_cohesive_fall(SolverSettings solver, std::uint64_t seed
   return hash_state(world.state());
 }
 
+// The coloured kernel on `threads` threads (over-relaxed, eps 1e-5): the state hash of the fall.
+std::uint64_t coloured_fall(int threads) {
+  SolverSettings s;
+  s.tolerance = 1e-5;
+  s.kernel = SolverKernel::colored;
+  s.threads = threads;
+  s.relaxation = 1.2;
+  return hash_after_cohesive_fall(s, 11);
+}
+
 // Rows of one colour share no movable body, and the residual is summed per fixed block, so the
 // coloured kernel gives the same bits for any number of threads.
 TEST(SolverKernel, ColouredKernelIsBitIdenticalForAnyThreadCount) {
-  auto run = [](int threads) {
-    SolverSettings s;
-    s.tolerance = 1e-5;
-    s.kernel = SolverKernel::colored;
-    s.threads = threads;
-    s.relaxation = 1.2;
-    return hash_after_cohesive_fall(s, 11);
-  };
-  const std::uint64_t one = run(1);
-  EXPECT_EQ(one, run(2));
-  EXPECT_EQ(one, run(3));
+  const std::uint64_t one = coloured_fall(1);
+  EXPECT_EQ(one, coloured_fall(2));
+  EXPECT_EQ(one, coloured_fall(3));
 }
 
 // The coloured kernel's guard against a busy machine (src/engine/coloured.h): a threaded solve
 // that goes on on thread 0 alone after its second sweep, the other workers leaving, gives the
 // bits of one thread; the fallback count says that the guard's path ran.
 TEST(SolverKernel, ColouredKernelFallingBackToOneThreadKeepsTheBits) {
-  auto run = [](int threads) {
-    SolverSettings s;
-    s.tolerance = 1e-5;
-    s.kernel = SolverKernel::colored;
-    s.threads = threads;
-    s.relaxation = 1.2;
-    return hash_after_cohesive_fall(s, 11);
-  };
-  const std::uint64_t one = run(1);
+  const std::uint64_t one = coloured_fall(1);
   const std::uint64_t before = detail::coloured_fallbacks();
   detail::force_coloured_fallback(2);
-  const std::uint64_t two = run(2);
-  const std::uint64_t three = run(3);
+  const std::uint64_t two = coloured_fall(2);
+  const std::uint64_t three = coloured_fall(3);
   detail::force_coloured_fallback(0);
   EXPECT_EQ(one, two);
   EXPECT_EQ(one, three);
