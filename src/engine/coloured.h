@@ -21,7 +21,8 @@ struct ColouredRun {
 // One coloured sweep by worker `thread`: a fresh random colour order (unless `reorder` is
 // false), each colour's blocks split between the workers, one barrier per colour (none with one
 // thread). Returns the eq. (14) sums, added per fixed block in block order (the same for every
-// thread count). With `waited`, adds to it the time this worker spent at the barriers.
+// thread count). With `waited`, adds to it the time this worker waited at the barriers past
+// their spin.
 template <bool kRolling, bool kCorrection>
 SweepSums coloured_sweep(const ColouredRun& run, int thread, Barrier* barrier, int sweep,
                          bool reorder, std::vector<std::uint32_t>& colour_order, Rng& rng,
@@ -64,30 +65,25 @@ SweepSums coloured_sweep(const ColouredRun& run, int thread, Barrier* barrier, i
       }
     }
     if (barrier == nullptr) continue;
-    if (waited == nullptr) {
-      barrier->arrive_and_wait();
-    } else {
-      const auto start = std::chrono::steady_clock::now();
-      barrier->arrive_and_wait();
-      *waited += std::chrono::steady_clock::now() - start;
-    }
+    const auto slow_wait = barrier->arrive_and_wait();
+    if (waited != nullptr) *waited += slow_wait;
   }
   return total_of(std::span<const SweepSums>(sums, block_count));
 }
 
 // The guard of the threaded coloured solve against a busy machine (kernel_coloured.cpp): when
 // thread 0 has spent more than stall_fraction of a solve's first stall_sweeps sweeps or more
-// waiting at the barriers, the solve goes on on thread 0 alone, and so do the calling thread's
-// next serial_solves solves before threads are tried again. Any thread count gives the same bits,
-// so the guard changes the wall time only.
+// waiting at the barriers past their spin (a worker that lost its core), the solve goes on on
+// thread 0 alone, and so do the calling thread's next serial_solves solves before threads are tried
+// again. Any thread count gives the same bits, so the guard changes the wall time only.
 constexpr int stall_sweeps = 4;
 constexpr double stall_fraction = 0.5;
 constexpr int serial_solves = 32;
 // Solves of the calling thread that the guard moved to one thread.
 std::uint64_t coloured_fallbacks();
 // Tests: with sweep > 0, every threaded solve of the calling thread that is not done after
-// `sweep` sweeps falls back one sweep later (and the next solves are not held on one thread); 0
-// restores the measurement.
+// `sweep` sweeps falls back one sweep later (and the next solves are not held on one thread); with
+// sweep < 0 none falls back; 0 restores the measurement.
 void force_coloured_fallback(int sweep);
 
 // The coloured solve with Anderson-mixed sweeps (anderson.cpp), on one thread; draws the colour

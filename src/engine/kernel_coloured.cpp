@@ -16,11 +16,13 @@ thread_local std::uint64_t fallbacks = 0;    // coloured_fallbacks()
 thread_local int serial_solves_left = 0;     // solves still held on one thread by the guard
 thread_local int forced_fallback_sweep = 0;  // force_coloured_fallback()
 
-// Thread 0's measure of a threaded solve: time at the barriers against time in all.
+// Thread 0's measure of a threaded solve: time at the barriers past their spin against time in
+// all.
 struct StallMeter {
   std::chrono::steady_clock::time_point start = std::chrono::steady_clock::now();
   std::chrono::steady_clock::duration waited{};
   bool stalled(int sweeps_done) const {
+    if (forced_fallback_sweep < 0) return false;
     if (forced_fallback_sweep > 0) return sweeps_done >= forced_fallback_sweep;
     if (sweeps_done < stall_sweeps) return false;
     const std::chrono::duration<double> total = std::chrono::steady_clock::now() - start;

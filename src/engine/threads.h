@@ -32,11 +32,12 @@ inline void relax_core() {
 #endif
 }
 
-// Waits until `value` differs from `old`: spins, then yields, then sleeps on it.
+// Waits until `value` differs from `old`: spins, then yields, then sleeps on it. Returns the time
+// it waited past the spin (zero when the spin saw the change), which reads no clock on the spin.
 template <class T>
-void wait_for_change(const std::atomic<T>& value, T old) {
+std::chrono::steady_clock::duration wait_for_change(const std::atomic<T>& value, T old) {
   for (int spin = 0; spin < spins_before_yield; ++spin) {
-    if (value.load(std::memory_order_acquire) != old) return;
+    if (value.load(std::memory_order_acquire) != old) return {};
     relax_core();
   }
   const auto start = std::chrono::steady_clock::now();
@@ -45,24 +46,26 @@ void wait_for_change(const std::atomic<T>& value, T old) {
     if (k % 16 == 0 && std::chrono::steady_clock::now() - start > yield_before_sleep) {
       while (value.load(std::memory_order_acquire) == old)
         value.wait(old, std::memory_order_acquire);
-      return;
+      break;
     }
   }
+  return std::chrono::steady_clock::now() - start;
 }
 
-// A sense-reversing barrier for `count` threads.
+// A sense-reversing barrier for `count` threads. arrive_and_wait returns the time this thread
+// waited past the spin (wait_for_change; zero for the last to arrive).
 class Barrier {
  public:
   explicit Barrier(int count) : count_(count) {}
-  void arrive_and_wait() {
+  std::chrono::steady_clock::duration arrive_and_wait() {
     const unsigned phase = phase_.load(std::memory_order_relaxed);
     if (waiting_.fetch_add(1, std::memory_order_acq_rel) + 1 == count_) {
       waiting_.store(0, std::memory_order_relaxed);
       phase_.store(phase + 1, std::memory_order_release);
       phase_.notify_all();
-      return;
+      return {};
     }
-    wait_for_change(phase_, phase);
+    return wait_for_change(phase_, phase);
   }
 
  private:

@@ -210,11 +210,16 @@ std::uint64_t coloured_fall(int threads) {
 }
 
 // Rows of one colour share no movable body, and the residual is summed per fixed block, so the
-// coloured kernel gives the same bits for any number of threads.
+// coloured kernel gives the same bits for any number of threads. The stall guard is held off, so
+// that every sweep of the threaded runs is threaded, however busy the machine.
 TEST(SolverKernel, ColouredKernelIsBitIdenticalForAnyThreadCount) {
   const std::uint64_t one = coloured_fall(1);
-  EXPECT_EQ(one, coloured_fall(2));
-  EXPECT_EQ(one, coloured_fall(3));
+  detail::force_coloured_fallback(-1);
+  const std::uint64_t two = coloured_fall(2);
+  const std::uint64_t three = coloured_fall(3);
+  detail::force_coloured_fallback(0);
+  EXPECT_EQ(one, two);
+  EXPECT_EQ(one, three);
 }
 
 // The coloured kernel's guard against a busy machine (src/engine/coloured.h): a threaded solve
