@@ -427,16 +427,6 @@ qs::io::Checkpoint read_experiment_checkpoint(const fs::path& folder, Experiment
   return c;
 }
 
-bool manifest_complete(const fs::path& folder) {
-  try {
-    const Json m =
-        qs::text::parse_json(qs::text::read_file(folder / qs::io::manifest_file), "manifest");
-    return m.value("status", "") == "complete";
-  } catch (const std::exception&) {
-    return false;
-  }
-}
-
 }  // namespace
 
 Json penetration_run_summary(const ExperimentSpec& spec, const ex::PenetrationResult& result) {
@@ -530,6 +520,16 @@ int execute_experiment(ExperimentSetup& setup, const ExperimentOptions& options)
   progress.surface = qs::prep::measure_volume_fraction(*setup.sample).surface_height;
   out.start_fresh(*setup.sample);
   return drive_shear(*setup.sample, std::move(progress), spec, out, options);
+}
+
+bool manifest_complete(const fs::path& folder) {
+  try {
+    const Json m =
+        qs::text::parse_json(qs::text::read_file(folder / qs::io::manifest_file), "manifest");
+    return m.value("status", "") == "complete";
+  } catch (const std::exception&) {
+    return false;
+  }
 }
 
 bool is_experiment_folder(const fs::path& folder) {

@@ -57,6 +57,8 @@ ExperimentSetup prepare_experiment(ExperimentSpec spec, const std::filesystem::p
 // Creates the folder and runs the experiment to its end. Returns the exit status.
 int execute_experiment(ExperimentSetup& setup, const ExperimentOptions& options);
 
+// True when the manifest in `folder` (a run's or an experiment's) says "complete".
+bool manifest_complete(const std::filesystem::path& folder);
 // True when `folder` holds an experiment's run (its experiment.toml).
 bool is_experiment_folder(const std::filesystem::path& folder);
 // Continues the experiment in `folder` from its checkpoint (nothing to do when it is complete).

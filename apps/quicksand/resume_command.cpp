@@ -38,7 +38,9 @@ int resume_command(const std::vector<std::string>& arguments) {
       return resume_experiment(folder, experiment);
     }
     setup.emplace(prepare_resume(folder));
-    if (run_finished(*setup)) {
+    // A run stopped between its last checkpoint and its final manifest goes on below: no step is
+    // left, and the complete manifest is written from the checkpoint.
+    if (run_finished(*setup) && manifest_complete(folder)) {
       std::printf("quicksand: %s is complete (step %llu); nothing to resume\n",
                   qs::text::one_line(setup->folder.string()).c_str(),
                   static_cast<unsigned long long>(setup->world.state().step));

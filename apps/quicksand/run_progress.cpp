@@ -9,7 +9,7 @@ namespace quicksand {
 namespace {
 
 // Every field in the format's order, each once; the encoder and the decoder follow it.
-static_assert(sizeof(RunProgress) == 136, "RunProgress changed: list the new field here");
+static_assert(sizeof(RunProgress) == 152, "RunProgress changed: list the new field here");
 template <class P, class F>
 requires std::same_as<std::remove_const_t<P>, RunProgress>
 void for_each_field(P& p, F&& f) {
@@ -25,6 +25,14 @@ void for_each_field(P& p, F&& f) {
   f(p.bonds_broken);
   f(p.wall_seconds);
   f(p.view);
+}
+
+// Added after the first record's fields; a record that ends before them is an earlier one.
+template <class P, class F>
+requires std::same_as<std::remove_const_t<P>, RunProgress>
+void for_each_later_field(P& p, F&& f) {
+  f(p.last_contacts);
+  f(p.last_max_overlap);
 }
 
 struct Writer {
@@ -69,6 +77,7 @@ struct Reader {
 std::string encode_run_progress(const RunProgress& progress) {
   qs::io::Encoder e;
   for_each_field(progress, Writer{e});
+  for_each_later_field(progress, Writer{e});
   return std::move(e.out);
 }
 
@@ -76,6 +85,7 @@ RunProgress decode_run_progress(std::string_view bytes, const std::string& name)
   qs::io::Decoder in(bytes, name);
   RunProgress progress;
   for_each_field(progress, Reader{in});
+  if (!in.done()) for_each_later_field(progress, Reader{in});
   if (!in.done()) in.fail("unexpected bytes after the data");
   return progress;
 }

@@ -27,6 +27,11 @@ struct RunProgress {
   std::uint64_t bonds_broken = 0;
   double wall_seconds = 0.0;     // wall time spent before this checkpoint (all sessions)
   std::array<double, 4> view{};  // the PNG view, fixed at the start so every image matches
+  // The last step's statistics, for the manifest of a run whose last checkpoint is its end (a
+  // kill between that checkpoint and the final manifest): absent from records written before
+  // they were added (read as 0).
+  std::uint64_t last_contacts = 0;
+  double last_max_overlap = 0.0;
   friend bool operator==(const RunProgress&, const RunProgress&) = default;
 };
 

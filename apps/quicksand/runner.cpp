@@ -185,7 +185,6 @@ void RunOutputs::write_manifest(const std::string& status, const std::string& st
   const bool complete = status == "complete";
   const qs::World& world = setup_.world;
   const qs::State& state = world.state();
-  const qs::StepStats& stats = world.last_stats();
   const RunProgress& p = setup_.progress;
   const qs::io::OutputSpec& o = setup_.scene.output;
   const double steps = static_cast<double>(state.step);
@@ -226,9 +225,9 @@ void RunOutputs::write_manifest(const std::string& status, const std::string& st
                   {"step", state.step},
                   {"kinetic_energy", ke},
                   {"kinetic_energy_per_grain", ke / static_cast<double>(dynamic)},
-                  {"contacts", stats.closed},
+                  {"contacts", p.last_contacts},
                   {"bonds", qs::count_bonds(state)},
-                  {"max_overlap_last_step", stats.max_overlap},
+                  {"max_overlap_last_step", p.last_max_overlap},
                   {"max_overlap_run", p.max_overlap},
                   {"sweeps_total", p.sweeps_total},
                   {"sweeps_mean", steps > 0 ? static_cast<double>(p.sweeps_total) / steps : 0.0},
@@ -411,6 +410,8 @@ int step_to_the_end(RunSetup& setup, const RunOptions& options, RunOutputs& outp
     p.max_overlap = std::max(p.max_overlap, stats.max_overlap);
     p.bonds_formed += static_cast<std::uint64_t>(stats.bonds_formed);
     p.bonds_broken += static_cast<std::uint64_t>(stats.bonds_broken);
+    p.last_contacts = static_cast<std::uint64_t>(stats.closed);
+    p.last_max_overlap = stats.max_overlap;
     if (stats.fault != qs::StepFault::none) {
       // Nothing of this step is written: the checkpoint on disk stays the last good one.
       progress.finish();

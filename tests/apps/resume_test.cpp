@@ -16,6 +16,15 @@ std::string state_hash(const fs::path& run) {
   return manifest.substr(at + 15, 16);
 }
 
+// The manifest's "final" object as text ("none" before the run is complete): the end state's
+// statistics, the last step's included.
+std::string final_block(const fs::path& run) {
+  const std::string manifest = read_file(run / "manifest.json");
+  const std::size_t at = manifest.find("\"final\": {");
+  if (at == std::string::npos) return "none";
+  return manifest.substr(at, manifest.find('}', at) - at);
+}
+
 void expect_same_file(const fs::path& a, const fs::path& b) {
   ASSERT_TRUE(fs::exists(a)) << a;
   ASSERT_TRUE(fs::exists(b)) << b;
@@ -79,6 +88,38 @@ TEST(Resume, KilledAndResumedRunEqualsTheUninterruptedRun) {
   EXPECT_NE(again.out.find("nothing to resume"), std::string::npos);
 }
 
+// A kill after the last step's checkpoint and before the final manifest: the folder holds every
+// output and a "running" manifest; resume writes the complete manifest, the last step's
+// statistics (contacts, overlap) as the uninterrupted run gave them, and only then says there is
+// nothing left to resume.
+TEST(Resume, KilledAfterTheLastCheckpointCompletesTheManifest) {
+  const fs::path dir = scratch("resume_last");
+  const std::string scene = example("cohesive_box_fill.toml");
+  const fs::path full = dir / "full";
+  const fs::path cut = dir / "cut";
+  ASSERT_EQ(run_quicksand("run " + scene + schedule + " --out " + full.string(), dir).status, 0);
+  ASSERT_EQ(
+      run_quicksand("run " + scene + schedule + " --kill-after-step 240 --out " + cut.string(), dir)
+          .status,
+      137);
+  EXPECT_NE(read_file(cut / "manifest.json").find("\"status\": \"running\""), std::string::npos);
+  EXPECT_EQ(final_block(cut), "none");
+
+  const Result resumed = run_quicksand("resume " + cut.string() + " -q", dir);
+  ASSERT_EQ(resumed.status, 0) << resumed.err;
+  EXPECT_EQ(resumed.out.find("nothing to resume"), std::string::npos) << resumed.out;
+  EXPECT_NE(read_file(cut / "manifest.json").find("\"status\": \"complete\""), std::string::npos);
+  EXPECT_NE(final_block(full).find("\"contacts\": 20,"), std::string::npos) << final_block(full);
+  EXPECT_EQ(final_block(cut), final_block(full));
+  expect_same_file(full / "series.csv", cut / "series.csv");
+  expect_same_folder(full / "frames", cut / "frames");
+  expect_same_folder(full / "images", cut / "images");
+
+  const Result again = run_quicksand("resume " + cut.string(), dir);
+  EXPECT_EQ(again.status, 0);
+  EXPECT_NE(again.out.find("nothing to resume"), std::string::npos);
+}
+
 TEST(Resume, KilledTwiceStillEqualsTheUninterruptedRun) {
   const fs::path dir = scratch("resume_twice");
   const std::string scene = example("settling_pile.toml");
@@ -112,7 +153,9 @@ TEST(Resume, InterruptedAtAChosenStepResumesExactly) {
       " --set stop.steps=400 --set output.image_interval=0 --set output.checkpoint_interval=1 -q";
   const fs::path full = dir / "full";
   ASSERT_EQ(run_quicksand("run " + scene + sets + " --out " + full.string(), dir).status, 0);
-  for (const int step : {1, 137, 200, 399}) {
+  // The last step too: its checkpoint is the run's end, and the resume only completes the
+  // manifest.
+  for (const int step : {1, 137, 200, 399, 400}) {
     const fs::path cut = dir / ("cut_" + std::to_string(step));
     const Result interrupted = run_quicksand("run " + scene + sets + " --interrupt-after-step " +
                                                  std::to_string(step) + " --out " + cut.string(),
@@ -125,6 +168,7 @@ TEST(Resume, InterruptedAtAChosenStepResumesExactly) {
               std::string::npos);
     ASSERT_EQ(run_quicksand("resume " + cut.string() + " -q", dir).status, 0) << step;
     EXPECT_EQ(state_hash(cut), state_hash(full)) << step;
+    EXPECT_EQ(final_block(cut), final_block(full)) << step;
     expect_same_file(full / "series.csv", cut / "series.csv");
     expect_same_file(full / "series.pvd", cut / "series.pvd");
     expect_same_folder(full / "frames", cut / "frames");

@@ -34,11 +34,17 @@ TEST(RunProgress, ReadFromAVersion1Checkpoint) {
   const qs::io::Checkpoint c = qs::io::read_checkpoint(std::filesystem::path(QS_SOURCE_DIR) /
                                                        "tests/io/data/checkpoint_v1.qsc");
   EXPECT_TRUE(decode_run_progress(c.run_data, "v1.qsc") == version_1_progress());
-  EXPECT_EQ(encode_run_progress(version_1_progress()), c.run_data);
+  // The fields added since (the last step's contacts and overlap, 8 bytes each) follow the first
+  // record's bytes unchanged.
+  const std::string now = encode_run_progress(version_1_progress());
+  EXPECT_EQ(now.size(), c.run_data.size() + 16);
+  EXPECT_EQ(now.substr(0, c.run_data.size()), c.run_data);
 }
 
 TEST(RunProgress, RoundTripAndDamage) {
-  const RunProgress p = version_1_progress();
+  RunProgress p = version_1_progress();
+  p.last_contacts = 21;
+  p.last_max_overlap = 3e-7;
   const std::string bytes = encode_run_progress(p);
   EXPECT_TRUE(decode_run_progress(bytes, "x") == p);
   auto error = [](const std::string& b) {

@@ -307,7 +307,30 @@ def expect_same(command, reference, root, what):
     check(sorted(a) == sorted(b), "%s: other files than the uninterrupted run: missing %r, extra %r"
           % (what, sorted(set(a) - set(b)), sorted(set(b) - set(a))))
     for rel in a:
-        check(a[rel] == b[rel], "%s: %r differs from the uninterrupted run's" % (what, rel))
+        check(a[rel] == b[rel], "%s: %r differs from the uninterrupted run's%s"
+              % (what, rel, json_difference(a[rel], b[rel])))
+
+
+def json_difference(a, b):
+    """Where two JSON texts differ, as ' (at key: A against B)', or '' when not JSON."""
+    try:
+        x, y = json.loads(a), json.loads(b)
+    except (TypeError, ValueError):
+        return ""
+    path = []
+    while isinstance(x, (dict, list)) and type(x) is type(y):
+        keys = sorted(x) if isinstance(x, dict) else range(len(x))
+        if isinstance(x, dict) and sorted(x) != sorted(y):
+            return " (at %s: keys %r against %r)" % ("/".join(path) or "top",
+                                                     sorted(set(x) - set(y)), sorted(set(y) - set(x)))
+        if isinstance(x, list) and len(x) != len(y):
+            break
+        differing = [k for k in keys if x[k] != y[k]]
+        if not differing:
+            break
+        path.append(str(differing[0]))
+        x, y = x[differing[0]], y[differing[0]]
+    return " (at %s: %r against %r)" % ("/".join(path) or "top", x, y)
 
 
 def uninterrupted(ctx, command, name):
