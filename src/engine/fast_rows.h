@@ -94,6 +94,11 @@ void pack(std::span<const ContactRow> rows, std::span<const BodyVelocity> veloci
 void unpack(std::span<ContactRow> rows, std::span<BodyVelocity> velocity,
             std::span<const std::uint32_t> map, bool rolling, const Workspace& ws);
 
+// Gives back the packed rows and body slots when they are large: they lie idle from the end of
+// the solve while the step writes the new contact memory, its peak (docs/reliability.md,
+// "Memory"). Small ones are kept for the next step.
+void release_large(Workspace& ws);
+
 // The admissible set of eqs. (9)-(11), the one projection of every fast kernel and of the
 // Anderson mixing: R_n >= -b F_c, |R_t| <= mu (R_n + b F_c), |M| <= mu_r r_red (R_n + b F_c).
 inline double project_normal(const FastRow& row, double rn) {
@@ -197,6 +202,7 @@ SolveResult solve_packed(std::span<ContactRow> rows, std::span<BodyVelocity> vel
   pack(rows, velocity, map, rolling, ws);
   const SolveResult result = dispatch_variant(rolling, settings.velocity_tolerance > 0.0, kernel);
   unpack(rows, velocity, map, rolling, ws);
+  release_large(ws);
   return result;
 }
 

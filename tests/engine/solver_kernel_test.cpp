@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "engine/coloured.h"
+#include "engine/fast_rows.h"
 #include "scenes.h"
 
 namespace qs {
@@ -355,6 +356,25 @@ TEST(SolverKernel, WarmStartSurvivesATimeStepChange) {
   EXPECT_LE(changed, same + 2) << "same dt " << same << ", dt / 4 " << changed;
   EXPECT_GE(impulses, 20 * changed) << "forces " << changed << ", impulses " << impulses;
   EXPECT_GE(cold, 20 * changed) << "warm " << changed << ", cold " << cold;
+}
+
+// The packed buffers of a solve are given back above 8 MiB (they would lie idle through the
+// contact memory's update, the step's peak) and kept below, for the next step.
+TEST(SolverKernel, LargePackedBuffersAreGivenBackAfterTheSolve) {
+  detail::Workspace ws;
+  const std::size_t limit = std::size_t{8} << 20;
+  ws.rows.reserve(limit / sizeof(detail::FastRow) + 1);
+  ws.bodies.reserve(limit / sizeof(detail::FastBody));
+  ws.order.reserve(limit);  // the colouring's: not a packed buffer
+  detail::release_large(ws);
+  EXPECT_EQ(ws.rows.capacity(), 0u);
+  EXPECT_GE(ws.bodies.capacity(), limit / sizeof(detail::FastBody));  // exactly 8 MiB: kept
+  EXPECT_GE(ws.order.capacity(), limit);
+  ws.rolling.reserve(limit / sizeof(detail::RollingRow) + 1);
+  ws.bodies.reserve(limit / sizeof(detail::FastBody) + 1);
+  detail::release_large(ws);
+  EXPECT_EQ(ws.rolling.capacity(), 0u);
+  EXPECT_EQ(ws.bodies.capacity(), 0u);
 }
 
 }  // namespace
