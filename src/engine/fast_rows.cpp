@@ -66,11 +66,10 @@ void unpack(std::span<ContactRow> rows, std::span<BodyVelocity> velocity,
 }
 
 void release_large(Workspace& ws) {
-  // 8 MiB: 64 Ki packed rows, about 30 000 discs; below it the buffers are reused.
-  constexpr std::size_t large = std::size_t{8} << 20;
   auto release = [](auto& buffer) {
     using Buffer = std::remove_reference_t<decltype(buffer)>;
-    if (buffer.capacity() * sizeof(typename Buffer::value_type) > large) Buffer().swap(buffer);
+    if (buffer.capacity() * sizeof(typename Buffer::value_type) > release_above)
+      Buffer().swap(buffer);
   };
   release(ws.rows);
   release(ws.rolling);

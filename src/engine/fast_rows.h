@@ -96,7 +96,9 @@ void unpack(std::span<ContactRow> rows, std::span<BodyVelocity> velocity,
 
 // Gives back the packed rows and body slots when they are large: they lie idle from the end of
 // the solve while the step writes the new contact memory, its peak (docs/reliability.md,
-// "Memory"). Small ones are kept for the next step.
+// "Memory"). Small ones, up to release_above bytes (about 30 000 discs), are kept for the next
+// step.
+inline constexpr std::size_t release_above = std::size_t{8} << 20;
 void release_large(Workspace& ws);
 
 // The admissible set of eqs. (9)-(11), the one projection of every fast kernel and of the

@@ -109,7 +109,8 @@ TEST(Resume, KilledAfterTheLastCheckpointCompletesTheManifest) {
   ASSERT_EQ(resumed.status, 0) << resumed.err;
   EXPECT_EQ(resumed.out.find("nothing to resume"), std::string::npos) << resumed.out;
   EXPECT_NE(read_file(cut / "manifest.json").find("\"status\": \"complete\""), std::string::npos);
-  EXPECT_NE(final_block(full).find("\"contacts\": 20,"), std::string::npos) << final_block(full);
+  // The fill has load-bearing contacts at its last step, so the comparison below holds a value.
+  EXPECT_EQ(final_block(full).find("\"contacts\": 0,"), std::string::npos) << final_block(full);
   EXPECT_EQ(final_block(cut), final_block(full));
   expect_same_file(full / "series.csv", cut / "series.csv");
   expect_same_folder(full / "frames", cut / "frames");

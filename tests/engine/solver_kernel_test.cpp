@@ -362,7 +362,8 @@ TEST(SolverKernel, WarmStartSurvivesATimeStepChange) {
 // contact memory's update, the step's peak) and kept below, for the next step.
 TEST(SolverKernel, LargePackedBuffersAreGivenBackAfterTheSolve) {
   detail::Workspace ws;
-  const std::size_t limit = std::size_t{8} << 20;
+  const std::size_t limit = detail::release_above;
+  EXPECT_EQ(limit, std::size_t{8} << 20);  // the 8 MiB that docs/reliability.md states
   ws.rows.reserve(limit / sizeof(detail::FastRow) + 1);
   ws.bodies.reserve(limit / sizeof(detail::FastBody));
   ws.order.reserve(limit);  // the colouring's: not a packed buffer
