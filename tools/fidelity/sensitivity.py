@@ -35,6 +35,7 @@ import sys
 
 # (name, what it varies, overrides). The base row holds the defaults; every other row changes one
 # factor (R_I = 8 <r> also widens the box, which must hold 4 intruder diameters).
+DENSE_FORCES = "[0.2, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9, 1.0, 1.2, 1.6, 2.0, 2.5]"
 ROWS = [
     ("base", "defaults", []),
     ("mu_r_0.1", "μ_r = 0.1", ["material.rolling_friction=0.1"]),
@@ -67,6 +68,17 @@ ROWS = [
     ("mu_r_0.5_Bo_400_R_I_4", "μ_r = 0.5, settling Bo = 400, R_I = 4⟨r⟩ (W_I ≈ 0.07 F_c)",
      ["material.rolling_friction=0.5", "settling.bond_number=400",
       "penetration.intruder_radius_factor=4.0"]),
+    # The mu_r = 1 calibration again, on twelve forces (denser between 0.5 and 1 F_c, where its
+    # depth threshold lies), and with an intruder of 2 <r> at 2.25 times the grains' density: the
+    # same weight on half the bonds' front.
+    ("mu_r_1_Bo_200_R_I_3_dense", "μ_r = 1, settling Bo = 200, R_I = 3⟨r⟩, twelve forces",
+     ["material.rolling_friction=1.0", "settling.bond_number=200",
+      "penetration.intruder_radius_factor=3.0", "study.forces=" + DENSE_FORCES]),
+    ("mu_r_1_Bo_200_R_I_2_dense",
+     "μ_r = 1, settling Bo = 200, R_I = 2⟨r⟩ of 2.25 ρ (the same W_I), twelve forces",
+     ["material.rolling_friction=1.0", "settling.bond_number=200",
+      "penetration.intruder_radius_factor=2.0", "penetration.intruder_density_factor=2.25",
+      "study.forces=" + DENSE_FORCES]),
 ]
 ENERGY = ("kinetic", "bond_breaking", "cohesion_other", "rolling", "sliding", "impact", "drag")
 
