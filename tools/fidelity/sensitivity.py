@@ -33,9 +33,13 @@ import shutil
 import subprocess
 import sys
 
+# The mu_r = 1 calibration of docs/fidelity.md §4 item 8 (with the densities' settling Bo), and the
+# denser force list its twelve-force rows use.
+MU_R_1 = ["material.rolling_friction=1.0", "settling.bond_number=200"]
+DENSE_FORCES = "study.forces=[0.2, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9, 1.0, 1.2, 1.6, 2.0, 2.5]"
+
 # (name, what it varies, overrides). The base row holds the defaults; every other row changes one
 # factor (R_I = 8 <r> also widens the box, which must hold 4 intruder diameters).
-DENSE_FORCES = "[0.2, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9, 1.0, 1.2, 1.6, 2.0, 2.5]"
 ROWS = [
     ("base", "defaults", []),
     ("mu_r_0.1", "μ_r = 0.1", ["material.rolling_friction=0.1"]),
@@ -61,8 +65,7 @@ ROWS = [
     # densities need settling Bo 200, whose barely-stable Bo (about 110) puts that weight on an
     # intruder of about 3 <r>.
     ("mu_r_1_Bo_200_R_I_3", "μ_r = 1, settling Bo = 200, R_I = 3⟨r⟩ (W_I ≈ 0.07 F_c)",
-     ["material.rolling_friction=1.0", "settling.bond_number=200",
-      "penetration.intruder_radius_factor=3.0"]),
+     MU_R_1 + ["penetration.intruder_radius_factor=3.0"]),
     # Between it and the defaults: mu_r = 0.5 needs settling Bo 400 for the densities
     # (docs/decisions/0010), and an intruder of 4 <r> for that weight.
     ("mu_r_0.5_Bo_400_R_I_4", "μ_r = 0.5, settling Bo = 400, R_I = 4⟨r⟩ (W_I ≈ 0.07 F_c)",
@@ -72,13 +75,11 @@ ROWS = [
     # depth threshold lies), and with an intruder of 2 <r> at 2.25 times the grains' density: the
     # same weight on half the bonds' front.
     ("mu_r_1_Bo_200_R_I_3_dense", "μ_r = 1, settling Bo = 200, R_I = 3⟨r⟩, twelve forces",
-     ["material.rolling_friction=1.0", "settling.bond_number=200",
-      "penetration.intruder_radius_factor=3.0", "study.forces=" + DENSE_FORCES]),
+     MU_R_1 + ["penetration.intruder_radius_factor=3.0", DENSE_FORCES]),
     ("mu_r_1_Bo_200_R_I_2_dense",
      "μ_r = 1, settling Bo = 200, R_I = 2⟨r⟩ of 2.25 ρ (the same W_I), twelve forces",
-     ["material.rolling_friction=1.0", "settling.bond_number=200",
-      "penetration.intruder_radius_factor=2.0", "penetration.intruder_density_factor=2.25",
-      "study.forces=" + DENSE_FORCES]),
+     MU_R_1 + ["penetration.intruder_radius_factor=2.0", "penetration.intruder_density_factor=2.25",
+               DENSE_FORCES]),
 ]
 ENERGY = ("kinetic", "bond_breaking", "cohesion_other", "rolling", "sliding", "impact", "drag")
 
