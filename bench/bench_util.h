@@ -44,7 +44,8 @@ inline std::vector<std::string> split_fields(const std::string& text, char sep =
 // The kernel called `name`, or a one-line error naming `tool` and exit status 2.
 inline SolverKernel kernel_or_exit(const std::string& name, const char* tool) {
   if (const auto k = parse_solver_kernel(name)) return *k;
-  std::fprintf(stderr, "%s: unknown kernel '%s' (expected reference, fast, colored or domains)\n",
+  std::fprintf(stderr,
+               "%s: unknown kernel '%s' (expected auto, reference, fast, colored or domains)\n",
                tool, name.c_str());
   std::exit(2);
 }

@@ -12,6 +12,8 @@
 #   qsaa   coloured NSGS with Anderson mixing of depth 3 (docs/theory.md section 4.1), 1 thread
 #   qsd    domain-wise NSGS (2 domains, coloured within each), 1 thread; qsd2: 2 threads
 #   qsref  quicksand's scalar reference kernel (slow; for the record)
+#   qsdef  quicksand with the default solver kernel (`auto`: `colored` on this frictional scene)
+#   qsfast quicksand's `fast` kernel (the default before `auto`), 1 thread
 #   box2d  Box2D 2.4.1, the best settled run of ../shared/bench/RESULTS.md: dt 1/120, 8/3
 #          iterations, sleeping on, lengths x2
 #   lammps LAMMPS pair granular, kn scaled with N, dt = t_c/20 (run_lammps.sh defaults)
@@ -100,6 +102,7 @@ run_peer() {  # N rep code
   rm -rf "$dir"
 }
 
+started=$(date -u +%FT%TZ)
 for n in $sizes; do
   [ -f "$peers/${CASE}_$n.txt" ] || (cd "$peers" && python3 gen_settle2d.py --jitter "$n" >/dev/null)
   for rep in $(seq 1 "$reps"); do
@@ -112,6 +115,8 @@ for n in $sizes; do
         qsd) run_qs "$n" "$rep" qsd domains 1 ;;
         qsd2) run_qs "$n" "$rep" qsd2 domains 2 ;;
         qsref) run_qs "$n" "$rep" qsref reference 1 ;;
+        qsdef) run_qs "$n" "$rep" qsdef auto 1 ;;
+        qsfast) run_qs "$n" "$rep" qsfast fast 1 ;;
         box2d | lammps) run_peer "$n" "$rep" "$code" ;;
         *) echo "compare_peers: unknown code $code" >&2; exit 2 ;;
       esac
@@ -120,32 +125,33 @@ for n in $sizes; do
 done
 rm -rf "$peers"
 
-"$py" - "$csv" "$md" "bench/compare_peers.sh \"$sizes\" $reps \"$codes\"" "$tol" "$dt" <<'EOF'
+"$py" - "$csv" "$md" "bench/compare_peers.sh \"$sizes\" $reps \"$codes\"" "$tol" "$dt" "$started" <<'EOF'
 import csv, statistics, sys
 rows = list(csv.DictReader(open(sys.argv[1])))
-cmd, tol, dt = sys.argv[3], sys.argv[4], sys.argv[5]
+cmd, tol, dt, started = sys.argv[3], sys.argv[4], sys.argv[5], sys.argv[6]
 names = {"qs": "quicksand, coloured NSGS, 1 thread (eps %s, dt %s)" % (tol, dt),
          "qs2": "quicksand, coloured NSGS, 2 threads (eps %s, dt %s)" % (tol, dt),
          "qsaa": "quicksand, coloured NSGS + Anderson(3), 1 thread (eps %s, dt %s)" % (tol, dt),
          "qsd": "quicksand, domain-wise NSGS (2 domains), 1 thread (eps %s, dt %s)" % (tol, dt),
          "qsd2": "quicksand, domain-wise NSGS (2 domains), 2 threads (eps %s, dt %s)" % (tol, dt),
          "qsref": "quicksand, scalar reference kernel (eps %s, dt %s)" % (tol, dt),
+         "qsdef": "quicksand, default kernel (auto: coloured here), 1 thread (eps %s, dt %s)" % (tol, dt),
+         "qsfast": "quicksand, fast kernel, 1 thread (eps %s, dt %s)" % (tol, dt),
          "box2d": "Box2D 2.4.1 (dt 1/120, 8/3 it, sleep on, x2)",
          "lammps": "LAMMPS 2022 granular (dt t_c/20)"}
-groups = {}
-for r in rows:
-    groups.setdefault((int(r["N"]), r["code"]), []).append(r)
-med = {k: statistics.median(float(r["wall_s"]) for r in v) for k, v in groups.items()}
-cpu = {k: statistics.median(float(r["user_s"]) for r in v) for k, v in groups.items()}
-with open(sys.argv[2], "w") as f:
-    f.write("# settle2d_jitter, T = 30: quicksand against the peers, whole-process wall time\n\n")
-    f.write("Command: `%s` (rows of every run so far in compare_peers.csv; commits %s).\n\n"
-            % (cmd, ", ".join(sorted({r["commit"] for r in rows}))))
+
+
+def table(f, rows):
+    groups = {}
+    for r in rows:
+        groups.setdefault((int(r["N"]), r["code"]), []).append(r)
+    med = {k: statistics.median(float(r["wall_s"]) for r in v) for k, v in groups.items()}
+    cpu = {k: statistics.median(float(r["user_s"]) for r in v) for k, v in groups.items()}
     f.write("| N | code | runs | median wall s | min-max s | max overlap / r_mean | settled | "
             "floor / weight | sweeps/step | wall / Box2D | wall / LAMMPS | median user s | user / Box2D | "
             "user / LAMMPS | load (1 min) |\n")
     f.write("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n")
-    for (n, code) in sorted(groups, key=lambda k: (k[0], list(names).index(k[1]) if k[1] in names else 9)):
+    for (n, code) in sorted(groups, key=lambda k: (k[0], list(names).index(k[1]) if k[1] in names else 99)):
         v = groups[(n, code)]
         w = [float(r["wall_s"]) for r in v]
         ov = statistics.median(float(r["overlap_max_rel"]) for r in v)
@@ -162,6 +168,18 @@ with open(sys.argv[2], "w") as f:
                 % (n, names.get(code, code), len(v), med[(n, code)], min(w), max(w), 100 * ov, st,
                    len(v), fl[-1] if fl else "-", sw[-1] if sw else "-", rb, rl, cpu[(n, code)], ub,
                    ul, ld))
+
+
+this = [r for r in rows if r["date"] >= started]
+with open(sys.argv[2], "w") as f:
+    f.write("# settle2d_jitter, T = 30: quicksand against the peers, whole-process wall time\n\n")
+    f.write("## The last command's runs\n\nCommand: `%s` (commit %s, started %s); its ratios "
+            "compare runs made one after the other in that command.\n\n"
+            % (cmd, ", ".join(sorted({r["commit"] for r in this})) or "-", started))
+    table(f, this)
+    f.write("\n## Every run so far\n\nThe rows of compare_peers.csv, commits %s; medians over runs "
+            "of different commands and loads.\n\n" % ", ".join(sorted({r["commit"] for r in rows})))
+    table(f, rows)
     f.write("\nRatios are of medians. Wall time is what the issue's targets name; user CPU time "
             "(all threads) is shown beside it because the cores may have been shared with other "
             "jobs (load average in the last column and per run in the CSV): with a load above the "

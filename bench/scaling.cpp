@@ -7,7 +7,7 @@
 // the same from the process's processor time (whole step; includes the broad phase).
 //
 // usage: qs_scaling [--sizes 1000,4000,16000,64000,100000] [--steps 5] [--sweeps 50]
-//                   [--kernel reference|fast|colored|domains] [--threads 1]
+//                   [--kernel auto|reference|fast|colored|domains] [--threads 1]
 #include <algorithm>
 #include <cmath>
 #include <cstdio>

@@ -2,7 +2,8 @@
 // walls at y = 0, x = 0, x = 40, density 1, gravity 1, mu = 0.3, no cohesion, settle for T.
 //
 // usage: qs_settle2d FILE [--T 30] [--dt 0.01] [--tol 1e-4] [--min-sweeps 1]
-//                         [--max-sweeps 10000] [--seed 1] [--kernel reference|fast|colored|domains]
+//                         [--max-sweeps 10000] [--seed 1]
+//                         [--kernel auto|reference|fast|colored|domains]
 //                         [--omega 1] [--vtol 0] [--anderson 0]
 //                         [--anderson-every 1] [--domains 2] [--threads 1] [--out DIR]
 // Prints one `key value` line per metric (time per step, sweeps per step, contact updates per
@@ -31,7 +32,7 @@ int main(int argc, char** argv) {
   long min_sweeps = 1, max_sweeps = 10000, seed = 1, threads = 1, anderson = 0, every = 1,
        domains = 2;
   double omega = 1.0, vtol = 0.0;
-  std::string kernel = "fast";
+  std::string kernel = "auto";  // the library's default
   std::string out_dir;  // --out DIR: final.txt (x y r vx vy w) and ke.txt (t KE), as the peers
   for (int i = 2; i + 1 < argc; i += 2) {
     const std::string key = argv[i];

@@ -235,6 +235,7 @@ class ExperimentFolder {
     j[spec_.kind == ExperimentKind::pullout ? "penetration_run" : "sample"] = spec_.source.string();
     j["overrides"] = spec_.overrides;
     j["discs"] = world.model().disc_count();
+    j["solver_kernel"] = solver_kernel_json(world.model().def);
     j["intruder"] = intruder >= 0 ? Json(intruder) : Json(nullptr);
     j["session_started_utc"] = started_utc_;
     j["resumed_from_step"] = resumed_from_ ? Json(*resumed_from_) : Json(nullptr);

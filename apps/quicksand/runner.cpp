@@ -198,6 +198,7 @@ void RunOutputs::write_manifest(const std::string& status, const std::string& st
   j["seed"] = world.model().def.solver.seed;
   j["discs"] = world.model().disc_count();
   j["walls"] = world.model().walls.size();
+  j["solver_kernel"] = solver_kernel_json(world.model().def);
   j["session_started_utc"] = started_utc_;
   j["resumed_from_step"] = setup_.resumed ? Json(resumed_from_) : Json(nullptr);
   j["wall_seconds"] = wall_seconds();
@@ -256,6 +257,14 @@ void on_interrupt(int signal) {
   interrupt_signal = signal;
 }
 }  // namespace
+
+qs::text::Json solver_kernel_json(const qs::WorldDef& def) {
+  auto name = [](qs::SolverKernel k) {
+    return std::string(qs::solver_kernel_names[static_cast<std::size_t>(k)]);
+  };
+  return {{"setting", name(def.solver.kernel)},
+          {"in_use", name(qs::kernel_in_use(def.solver, def.material))}};
+}
 
 std::string utc_now() {
   const std::time_t t = std::time(nullptr);

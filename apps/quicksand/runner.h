@@ -14,6 +14,7 @@
 #include "progress.h"
 #include "qs/world.h"
 #include "run_progress.h"
+#include "text/json.h"
 
 namespace quicksand {
 
@@ -42,6 +43,9 @@ struct RunSetup {
 
 // What every command that steps a world shares.
 std::string utc_now();  // "2026-01-31T12:00:00Z"
+// The manifest's "solver_kernel": {"setting": the scene's solver.kernel, "in_use": the kernel its
+// solves run (qs::kernel_in_use; they differ for "auto")}.
+qs::text::Json solver_kernel_json(const qs::WorldDef& def);
 // From now on SIGINT and SIGTERM only set a flag, which the stepping loop reads after each step
 // (caught_interrupt: the signal, 0 for none) to checkpoint and exit.
 void catch_interrupts();

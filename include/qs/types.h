@@ -84,11 +84,14 @@ enum class SolverKernel : std::uint8_t {
   // domains on `threads` threads at once, then the rows between domains on one thread.
   // Bit-identical for any thread count at a given `domains`.
   domains = 3,
+  // The default: the kernel measured faster for the scene's contact law, chosen at every solve
+  // by kernel_in_use() below (docs/decisions/0014-automatic-kernel.md).
+  automatic = 4,
 };
 
 // The kernels' names, indexed by their enum value, as scene files and tools spell them.
 inline constexpr std::string_view solver_kernel_names[] = {"reference", "fast", "colored",
-                                                           "domains"};
+                                                           "domains", "auto"};
 // The kernel of that name; nullopt for any other text.
 constexpr std::optional<SolverKernel> parse_solver_kernel(std::string_view name) {
   for (std::size_t k = 0; k < std::size(solver_kernel_names); ++k) {
@@ -107,7 +110,7 @@ struct SolverSettings {
   double velocity_tolerance = 0.0;
   std::uint64_t seed = 1;  // seeds the sweep-order generator
   double skin = 0.0;       // extra candidate distance (length) beyond eq. (15), >= 0
-  SolverKernel kernel = SolverKernel::fast;
+  SolverKernel kernel = SolverKernel::automatic;
   // Over-relaxation factor omega of the projected Gauss-Seidel update (R <- proj(R - omega k U));
   // 1 is plain NSGS. The fixed point is the same for any omega in (0, 2). Not used by `reference`.
   double relaxation = 1.0;
@@ -118,6 +121,16 @@ struct SolverSettings {
   int anderson_every = 1;  // sweeps between two mixings, >= 1
   int domains = 2;         // domains of the `domains` kernel, >= 1
 };
+
+// The kernel a solve runs: the settings' own, or for `automatic` the one measured faster for the
+// contact law (docs/decisions/0014-automatic-kernel.md): `colored` for frictional discs without
+// cohesion and without rolling friction (fewer and cheaper sweeps), `fast` for every other law
+// (as fast there, and the reference's trajectory). Fixed by the material, so a run keeps one.
+constexpr SolverKernel kernel_in_use(const SolverSettings& solver, const Material& material) {
+  if (solver.kernel != SolverKernel::automatic) return solver.kernel;
+  const bool plain = material.cohesion_force == 0.0 && material.rolling_friction == 0.0;
+  return plain ? SolverKernel::colored : SolverKernel::fast;
+}
 
 struct WorldDef {
   Vec2 gravity{0.0, -1.0};       // acceleration (length / time^2)

@@ -1,6 +1,6 @@
 // Stage: solve. Warm start from the previous step's forces (eq. 13), then sweeps with the kernel
-// the settings name until eq. (14) holds (docs/decisions/0006-solver-performance.md), then the
-// count of contacts at their bounds.
+// kernel_in_use names until eq. (14) holds (docs/decisions/0006-solver-performance.md, 0014), then
+// the count of contacts at their bounds.
 #include <cmath>
 
 #include "solver.h"
@@ -13,7 +13,7 @@ SolveResult solve_with_kernel(const Model& model, State& state, StepScratch& scr
   const SolverSettings& settings = model.def.solver;
   const Material& material = model.def.material;
   const bool rolling = material.rolling_friction > 0.0;
-  switch (settings.kernel) {
+  switch (kernel_in_use(settings, material)) {
     case SolverKernel::reference:
       return solve_rows(scratch.rows, scratch.velocity, settings, material.friction, rolling,
                         state.rng, scratch.order);
@@ -24,6 +24,7 @@ SolveResult solve_with_kernel(const Model& model, State& state, StepScratch& scr
       return solve_rows_domains(scratch.rows, scratch.velocity, settings, material.friction,
                                 rolling, state.rng);
     case SolverKernel::fast:
+    case SolverKernel::automatic:  // kernel_in_use never returns it
     default:
       return solve_rows_fast(scratch.rows, scratch.velocity, settings, material.friction, rolling,
                              state.rng);

@@ -105,6 +105,9 @@ TEST(Penetrate, WritesARunFolderWhoseValuesAgree) {
   EXPECT_EQ(m.at("status"), "complete");
   EXPECT_EQ(m.at("experiment"), "penetration");
   EXPECT_EQ(m.at("intruder").get<int>(), 60);  // the intruder is the disc added last
+  // A cohesive sample with rolling friction: the default kernel runs `fast`.
+  EXPECT_EQ(m.at("solver_kernel").at("setting"), "auto");
+  EXPECT_EQ(m.at("solver_kernel").at("in_use"), "fast");
   EXPECT_EQ(m.at("parameters").at("penetration").at("max_time").get<double>(), 0.5);
   EXPECT_EQ(m.at("outputs").at("frames").get<int>(), 11);  // every 0.05 and the end
 

@@ -95,6 +95,9 @@ TEST(JsonOutputs, EveryFileTheCommandsWriteParsesStrictly) {
   EXPECT_TRUE(manifest.at("resumed_from_step").is_null());
   EXPECT_TRUE(manifest.at("scene").at("material").at("bond_time").is_null());  // infinite
   EXPECT_EQ(manifest.at("final").at("step").get<int>(), 20);
+  // Frictional discs without cohesion or rolling friction: the default kernel runs `colored`.
+  EXPECT_EQ(manifest.at("solver_kernel").at("setting"), "auto");
+  EXPECT_EQ(manifest.at("solver_kernel").at("in_use"), "colored");
 }
 
 }  // namespace

@@ -12,6 +12,7 @@
 
 #include "engine/coloured.h"
 #include "engine/fast_rows.h"
+#include "qs/diagnostics.h"
 #include "scenes.h"
 
 namespace qs {
@@ -78,6 +79,61 @@ TEST(SolverKernel, FastFollowsTheReferenceTrajectory) {
   }
   EXPECT_LT(max_position_difference(reference, fast), 1e-12);
   EXPECT_LT(max_velocity_difference(reference, fast), 1e-12);
+}
+
+// The default kernel, `automatic`, is `colored` exactly for frictional discs without cohesion and
+// without rolling friction, and `fast` as soon as either is on, however small; a named kernel is
+// kept whatever the material (docs/decisions/0014-automatic-kernel.md).
+TEST(SolverKernel, AutomaticIsColouredOnlyWithoutCohesionAndRollingFriction) {
+  EXPECT_EQ(SolverSettings{}.kernel, SolverKernel::automatic);
+  Material plain;
+  plain.friction = 0.3;
+  Material cohesive = plain;
+  cohesive.cohesion_force = 1e-12;
+  Material rolling = plain;
+  rolling.rolling_friction = 1e-12;
+  const SolverSettings automatic;
+  EXPECT_EQ(kernel_in_use(automatic, plain), SolverKernel::colored);
+  EXPECT_EQ(kernel_in_use(automatic, cohesive), SolverKernel::fast);
+  EXPECT_EQ(kernel_in_use(automatic, rolling), SolverKernel::fast);
+  for (SolverKernel named : {SolverKernel::reference, SolverKernel::fast, SolverKernel::colored,
+                             SolverKernel::domains}) {
+    SolverSettings s;
+    s.kernel = named;
+    for (const Material& m : {plain, cohesive, rolling})
+      EXPECT_EQ(kernel_in_use(s, m), named);
+  }
+}
+
+// ... and a world left at the default steps bit for bit as the kernel it stands for: 300 steps of
+// a settling 200-disc box, once frictional only (as `colored`), once with cohesion and rolling
+// friction (as `fast`).
+TEST(SolverKernel, AutomaticStepsAsTheKernelItStandsFor) {
+  for (const bool cohesive : {false, true}) {
+    WorldDef def;
+    def.solver.dt = 0.01;
+    def.solver.min_sweeps = 1;
+    def.material.friction = 0.3;
+    if (cohesive) {
+      def.material.rolling_friction = 0.05;
+      def.material.cohesion_force = 0.2;
+      def.material.cohesion_range = 0.02;
+    }
+    World automatic(def);
+    test::fill_box(automatic, 200, 13.0, 7);
+    World named = automatic;
+    named.mutable_def().solver.kernel = cohesive ? SolverKernel::fast : SolverKernel::colored;
+    World other = automatic;
+    other.mutable_def().solver.kernel = cohesive ? SolverKernel::colored : SolverKernel::fast;
+    for (int s = 0; s < 300; ++s) {
+      automatic.step();
+      named.step();
+      other.step();
+    }
+    EXPECT_EQ(hash_state(automatic.state()), hash_state(named.state())) << "cohesive " << cohesive;
+    // The other kernel follows another trajectory, so the comparison above can fail.
+    EXPECT_NE(hash_state(automatic.state()), hash_state(other.state())) << "cohesive " << cohesive;
+  }
 }
 
 // Different visiting orders (coloured, over-relaxed) reach the same solution of one step: from the

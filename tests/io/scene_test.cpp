@@ -84,7 +84,7 @@ TEST(Scene, OverridesSetNumbersStringsArraysAndNewKeys) {
 
 TEST(Scene, SolverKernelKeys) {
   const Scene d = parse_scene(minimal, "scene.toml");
-  EXPECT_EQ(d.world.solver.kernel, SolverKernel::fast);
+  EXPECT_EQ(d.world.solver.kernel, SolverKernel::automatic);
   EXPECT_EQ(d.world.solver.anderson, 0);
   EXPECT_EQ(d.world.solver.threads, 1);
   const Scene s =
@@ -102,6 +102,10 @@ TEST(Scene, SolverKernelKeys) {
                   std::vector<Override>{{"solver.kernel=domains"}, {"solver.domains=4"}});
   EXPECT_EQ(m.world.solver.kernel, SolverKernel::domains);
   EXPECT_EQ(m.world.solver.domains, 4);
+  const Scene f = parse_scene(minimal, "scene.toml", std::vector<Override>{{"solver.kernel=fast"}});
+  EXPECT_EQ(f.world.solver.kernel, SolverKernel::fast);
+  const Scene a = parse_scene(minimal, "scene.toml", std::vector<Override>{{"solver.kernel=auto"}});
+  EXPECT_EQ(a.world.solver.kernel, SolverKernel::automatic);
 }
 
 TEST(Scene, ResolvedSceneParsesBackToTheSameScene) {
