@@ -157,6 +157,22 @@ int execute_study(const qs::study::StudySpec& spec, const fs::path& out, int job
     if (!lock_error.empty()) print_error(lock_error);
     return lock_status != exit_ok ? lock_status : exit_failure;
   }
+  // A folder's finished tasks are reused only for the inputs they were made from.
+  if (ranks.rank() == 0) {
+    try {
+      qs::study::claim_study_inputs(out, spec);
+    } catch (const qs::io::InputError& e) {
+      lock_error = e.what();
+      lock_status = exit_bad_input;
+    } catch (const std::runtime_error& e) {
+      lock_error = e.what();
+      lock_status = exit_failure;
+    }
+  }
+  if (ranks.any(lock_status != exit_ok)) {
+    if (!lock_error.empty()) print_error(lock_error);
+    return lock_status != exit_ok ? lock_status : exit_failure;
+  }
   const bool talk = !quiet && ranks.rank() == 0;
   if (talk) {
     std::fprintf(

@@ -6,7 +6,9 @@
 #include "experiment_spec.h"
 #include "io/error.h"
 #include "io/scene.h"
+#include "io/toml_reader.h"
 #include "prepare_spec.h"
+#include "text/json.h"
 
 namespace quicksand {
 
@@ -15,20 +17,27 @@ using qs::io::TableReader;
 
 namespace {
 
+// The list of `key` (or `fallback`), recorded in the resolved inputs as used.
 std::vector<double> read_number_list(TableReader& r, const char* key, const Range& range,
                                      std::vector<double> fallback) {
-  const toml::node* node = r.find(key);
-  if (node == nullptr) return fallback;
-  const toml::array* array = node->as_array();
-  if (array == nullptr || array->empty()) r.fail(key, "expected a non-empty array of numbers");
   std::vector<double> out;
-  for (const toml::node& item : *array) {
-    const std::optional<double> v = item.value<double>();
-    if (!v || !range.contains(*v)) {
-      r.fail(key, "expected every entry to be " + range.describe());
+  if (const toml::node* node = r.find(key)) {
+    const toml::array* array = node->as_array();
+    if (array == nullptr || array->empty()) r.fail(key, "expected a non-empty array of numbers");
+    for (const toml::node& item : *array) {
+      const std::optional<double> v = item.value<double>();
+      if (!v || !range.contains(*v)) {
+        r.fail(key, "expected every entry to be " + range.describe());
+      }
+      out.push_back(*v);
     }
-    out.push_back(*v);
+  } else {
+    out = std::move(fallback);
   }
+  toml::array used;
+  for (double v : out)
+    used.push_back(v);
+  r.record(key, std::move(used));
   return out;
 }
 
@@ -37,6 +46,7 @@ std::vector<qs::study::DensitySpec> read_densities(TableReader& r) {
   const toml::node* node = r.find("densities");
   if (node == nullptr) {
     out.push_back({"max", qs::prep::Removal::none, 0.0});
+    r.record("densities", toml::array{"max"});
     return out;
   }
   const toml::array* array = node->as_array();
@@ -65,6 +75,7 @@ std::vector<qs::study::DensitySpec> read_densities(TableReader& r) {
     }
     out.push_back(d);
   }
+  r.record("densities", *array);
   return out;
 }
 
@@ -112,6 +123,7 @@ qs::study::StudySpec parse_study_spec(const std::string& text, const std::filesy
   x.drag_grain_radius = drag.number("grain_radius", x.drag_grain_radius, Range::positive());
   drag.finish();
   top.finish();
+  spec.resolved_json = qs::text::json_text(qs::io::toml_to_json(resolved));
   return spec;
 }
 

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <map>
 #include <set>
 
 #include "analysis/runs_table.h"
@@ -573,6 +574,47 @@ StudyOutcome run_study(const StudySpec& spec, const fs::path& out, const StudyOp
   text::write_file_atomic(out / "samples.csv", samples_csv);
   text::write_file_atomic(out / "densities.csv", densities_csv);
   return outcome;
+}
+
+namespace {
+
+// Every leaf of `j` under its dotted key ("penetration.max_time"), as compact JSON.
+void flatten(const text::Json& j, const std::string& key, std::map<std::string, std::string>& out) {
+  if (j.is_object()) {
+    for (const auto& [k, v] : j.items())
+      flatten(v, key.empty() ? k : key + "." + k, out);
+    return;
+  }
+  out[key] = j.dump();
+}
+
+}  // namespace
+
+void claim_study_inputs(const fs::path& out, const StudySpec& spec) {
+  text::Json inputs = text::parse_json(spec.resolved_json, "the resolved study");
+  if (inputs.contains("study")) inputs["study"].erase("seeds");
+  const fs::path file = out / inputs_file;
+  if (fs::exists(file)) {
+    const text::Json made = text::parse_json(text::read_file(file), file.string());
+    std::map<std::string, std::string> was, now;
+    flatten(made, "", was);
+    flatten(inputs, "", now);
+    std::set<std::string> keys;
+    for (const auto& [k, v] : was)
+      keys.insert(k);
+    for (const auto& [k, v] : now)
+      keys.insert(k);
+    for (const std::string& k : keys) {
+      const auto a = was.find(k), b = now.find(k);
+      const std::string before = a == was.end() ? "(absent)" : a->second;
+      const std::string after = b == now.end() ? "(absent)" : b->second;
+      if (before == after) continue;
+      throw io::InputError(out.string() + ": its tasks were made with " + k + " = " + before +
+                           " (" + inputs_file + "), this study has " + after +
+                           "; use another --out, or remove the folder to start again");
+    }
+  }
+  text::write_json_file(file, inputs);
 }
 
 }  // namespace qs::study

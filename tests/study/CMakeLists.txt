@@ -1,5 +1,5 @@
 # The study runner (docs/study.md): the task sweep, and a whole study killed and resumed.
-add_executable(qs_study_tests sweep_test.cpp densities_test.cpp)
+add_executable(qs_study_tests sweep_test.cpp densities_test.cpp inputs_test.cpp)
 target_link_libraries(qs_study_tests PRIVATE qs_study GTest::gtest_main)
 gtest_discover_tests(qs_study_tests DISCOVERY_TIMEOUT 60)
 

@@ -36,6 +36,17 @@ done
 test -s "$work/killed/report/summary.json"
 test -s "$work/killed/report/index.html"
 
+# The folder's tasks were made from other inputs: refused (exit 2), naming the key, nothing touched.
+set +e
+"$qs" study "$study" --out "$work/killed" --jobs 2 -q --set penetration.max_time=20 \
+  2>"$work/changed.log"
+status=$?
+set -e
+if [ "$status" -ne 2 ]; then echo "FAIL: changed inputs: expected exit 2, got $status"; exit 1; fi
+grep -q "penetration.max_time = 40.0 (inputs.json), this study has 20.0" "$work/changed.log" || {
+  echo "FAIL: the refusal did not name the key"; cat "$work/changed.log"; exit 1; }
+cmp "$work/whole/runs.csv" "$work/killed/runs.csv"
+
 if [ -n "$mpi_qs" ]; then
   export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
   mpirun -np 2 --oversubscribe "$mpi_qs" study "$study" --out "$work/mpi" --jobs 1 -q

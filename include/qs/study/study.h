@@ -52,6 +52,9 @@ struct StudySpec {
   std::string source_name;  // the study file, kept in each sample's checkpoint
   std::string source_text;
   std::vector<std::string> overrides;
+  // Every key of the study file with the value used, defaults included, as JSON: what a study
+  // folder's finished tasks were made from (docs/study.md, "Parallelism, resume, MPI").
+  std::string resolved_json;
 };
 
 struct StudyOptions {
@@ -90,6 +93,16 @@ std::string density_left_out_note(const DensitySpec& density, std::uint64_t seed
 // every (seed, density) of `spec` that was left out.
 std::vector<std::string> densities_left_out(const StudySpec& spec,
                                             const std::filesystem::path& densities_csv);
+
+// The file of a study folder that holds the inputs its tasks were made from.
+inline constexpr const char* inputs_file = "inputs.json";
+
+// Before a study starts in `out` (on rank 0): compares the spec's resolved inputs, less
+// `study.seeds` (a study may grow or shrink by seeds), with `out`/inputs.json and then writes them
+// there. Throws io::InputError naming the first key whose value differs, so that no folder mixes
+// tasks made from two sets of inputs; a folder without the file (new, or older than it) is taken
+// as it is. Throws std::runtime_error when the file cannot be read or written.
+void claim_study_inputs(const std::filesystem::path& out, const StudySpec& spec);
 
 // Runs (or resumes) the study into `out`, then, on rank 0, gathers runs.csv and samples.csv (and
 // pullout.csv, shear.csv, drag.csv for the extras) in grid order (identical whatever the jobs,

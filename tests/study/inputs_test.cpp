@@ -1,0 +1,65 @@
+// A study folder is reused only for the inputs its tasks were made from (claim_study_inputs,
+// docs/study.md "Parallelism, resume, MPI").
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "io/error.h"
+#include "qs/study/study.h"
+#include "text/files.h"
+
+namespace qs::study {
+namespace {
+namespace fs = std::filesystem;
+
+fs::path fresh_dir(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() / ("qs_inputs_test_" + name);
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+StudySpec with_inputs(const std::string& json) {
+  StudySpec spec;
+  spec.resolved_json = json;
+  return spec;
+}
+
+std::string error_of(const fs::path& out, const StudySpec& spec) {
+  try {
+    claim_study_inputs(out, spec);
+  } catch (const io::InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(StudyInputs, SameInputsAndMoreSeedsAreTakenOtherInputsRefused) {
+  const fs::path out = fresh_dir("claim");
+  const std::string base =
+      R"({"study": {"seeds": 3, "forces": [0.5, 1.0]}, "penetration": {"max_time": 40.0}})";
+  EXPECT_EQ(error_of(out, with_inputs(base)), "");  // a new folder: written
+  ASSERT_TRUE(fs::exists(out / inputs_file));
+  EXPECT_EQ(text::read_file(out / inputs_file).find("seeds"), std::string::npos);
+  EXPECT_EQ(error_of(out, with_inputs(base)), "");  // the same inputs: resumed
+  EXPECT_EQ(error_of(out, with_inputs(R"({"study": {"seeds": 6, "forces": [0.5, 1.0]},
+                                          "penetration": {"max_time": 40.0}})")),
+            "");  // more seeds: the same tasks and more
+
+  const std::string changed = error_of(out, with_inputs(R"({"study": {"forces": [0.5, 1.0]},
+                                                          "penetration": {"max_time": 20.0}})"));
+  EXPECT_NE(changed.find("penetration.max_time = 40.0 (inputs.json), this study has 20.0"),
+            std::string::npos)
+      << changed;
+  const std::string inserted = error_of(out, with_inputs(R"({"study": {"forces": [0.7, 0.5, 1.0]},
+                                                           "penetration": {"max_time": 40.0}})"));
+  EXPECT_NE(inserted.find("study.forces = [0.5,1.0]"), std::string::npos) << inserted;
+  const std::string added = error_of(out, with_inputs(R"({"study": {"forces": [0.5, 1.0]},
+      "penetration": {"max_time": 40.0, "bond_time": 1.0}})"));
+  EXPECT_NE(added.find("penetration.bond_time = (absent)"), std::string::npos) << added;
+  // A refused study leaves the folder's inputs as they were.
+  EXPECT_EQ(error_of(out, with_inputs(base)), "");
+}
+
+}  // namespace
+}  // namespace qs::study
