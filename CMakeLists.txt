@@ -66,6 +66,11 @@ add_library(qs_engine
   src/engine/integrate.cpp
   src/engine/check.cpp
 )
+# The sweep kernels' functions start on a cache line, so that their hot loops do not run faster or
+# slower with where the linker places them (docs/decisions/0006-solver-performance.md, "Layout").
+set_source_files_properties(src/engine/kernel_fast.cpp src/engine/kernel_coloured.cpp
+                            src/engine/kernel_domains.cpp src/engine/solver.cpp
+                            PROPERTIES COMPILE_OPTIONS "-falign-functions=64")
 target_include_directories(qs_engine PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
                                             $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 find_package(Threads REQUIRED)
