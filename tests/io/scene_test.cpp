@@ -216,6 +216,37 @@ TEST(SceneErrors, NonAsciiOutsideStringsIsRejectedBeforeToml) {
   EXPECT_EQ(s.units, "\xc2\xb5m");
 }
 
+// The same toml++ fault after a multi-line string's line-ending backslash (found by
+// tests/fuzz/spec_fuzz.cpp: `\` then U+032A): a backslash before a non-ASCII character, after any
+// whitespace in a multi-line string, is rejected first; escapes and non-ASCII text around them
+// stay.
+TEST(SceneErrors, BackslashBeforeNonAsciiIsRejectedBeforeToml) {
+  const std::string expected =
+      "invalid TOML: a backslash before a non-ASCII character in a string (an escape is one of "
+      "\\b \\t \\n \\f \\r \\\" \\\\ \\u \\U)";
+  EXPECT_EQ(error_of("[scene]\nname = \"\"\" # _\\\xcc\xaa\"\"\"\n"),
+            "scene.toml:2:15: " + expected);
+  EXPECT_EQ(error_of("[scene]\nname = \"\"\"x\\  \n  \xce\xbc\"\"\"\n"),
+            "scene.toml:2:12: " + expected);
+  EXPECT_EQ(error_of("[scene]\nname = \"x\\\xce\xbc\"\n"), "scene.toml:2:10: " + expected);
+  const Scene s = parse_scene(
+      std::string(minimal) + "[scene]\nname = \"\"\"Sand\\\n  k\xc3\xb6rner \\u00b5\"\"\"\n",
+      "scene.toml");
+  EXPECT_EQ(s.name, "Sandk\xc3\xb6rner \xc2\xb5");
+}
+
+// ... and in a bare token that a quote does not end (found by tests/fuzz/scene_fuzz.cpp: `15"`
+// then U+00F9): a quote starts a string only where a key or a value may start.
+TEST(SceneErrors, QuoteInsideABareTokenDoesNotStartAString) {
+  EXPECT_EQ(error_of("[solver]\ndt = 15\"==\xc3\xb9\"\n"),
+            "scene.toml:2:11: invalid TOML: a non-ASCII character outside a string or comment");
+  const Scene s = parse_scene(
+      std::string(minimal) + "[scene]\nname = '\xc3\xb9'\nunits = \"\xc3\xb9\" # \"\xc3\xb9\n",
+      "scene.toml");
+  EXPECT_EQ(s.name, "\xc3\xb9");
+  EXPECT_EQ(s.units, "\xc3\xb9");
+}
+
 TEST(SceneErrors, BadOverrides) {
   EXPECT_EQ(error_of(minimal, {"solver.dt"}), "--set solver.dt: expected key.path=value");
   EXPECT_NE(error_of(minimal, {"particles.3.count=1"}).find("is not an index in [0, 1)"),
