@@ -137,34 +137,20 @@ int execute_study(const qs::study::StudySpec& spec, const fs::path& out, int job
   options.kill_after_tasks = kill.after_tasks;
   options.kill_rank = kill.rank;
   options.ranks = &ranks;
-  // One study per folder: rank 0 holds the lock for every rank of its job, and a job that cannot
-  // have it stops on every rank.
+  // One study per folder, and only for the inputs its finished tasks were made from: rank 0 holds
+  // the lock for every rank of its job and claims the inputs, and a job that cannot have either
+  // stops on every rank.
   FolderLock lock;
   std::string lock_error;
   int lock_status = exit_ok;
   if (ranks.rank() == 0) {
     try {
       lock = FolderLock(out);
-    } catch (const qs::io::InputError& e) {  // in use by another study
-      lock_error = e.what();
-      lock_status = exit_bad_input;
-    } catch (const std::runtime_error& e) {  // the folder cannot be made
-      lock_error = e.what();
-      lock_status = exit_failure;
-    }
-  }
-  if (ranks.any(lock_status != exit_ok)) {
-    if (!lock_error.empty()) print_error(lock_error);
-    return lock_status != exit_ok ? lock_status : exit_failure;
-  }
-  // A folder's finished tasks are reused only for the inputs they were made from.
-  if (ranks.rank() == 0) {
-    try {
       qs::study::claim_study_inputs(out, spec);
-    } catch (const qs::io::InputError& e) {
+    } catch (const qs::io::InputError& e) {  // in use by another study, or other inputs
       lock_error = e.what();
       lock_status = exit_bad_input;
-    } catch (const std::runtime_error& e) {
+    } catch (const std::runtime_error& e) {  // the folder or its inputs cannot be written
       lock_error = e.what();
       lock_status = exit_failure;
     }

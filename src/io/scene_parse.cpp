@@ -43,7 +43,22 @@ void check_ascii_outside_strings(std::string_view text, const std::string& name)
   In in = In::code;
   std::size_t line = 1, column = 0;
   char last_code = '\0';  // the last character of code on this line other than a space or tab
-  for (std::size_t i = 0; i < text.size(); ++i) {
+  std::size_t i = 0;
+  // Where a key or a value may start.
+  auto string_may_start = [&] {
+    return last_code == '\0' || std::string_view("=[,{.").find(last_code) != std::string_view::npos;
+  };
+  // The rest of a three-quote delimiter, whose first quote is at i.
+  auto skip_two = [&] {
+    i += 2;
+    column += 2;
+  };
+  // A string ends at the quote at i.
+  auto back_to_code = [&] {
+    in = In::code;
+    last_code = text[i];
+  };
+  for (; i < text.size(); ++i) {
     const char c = text[i];
     const std::string_view rest = text.substr(i);
     ++column;
@@ -63,18 +78,14 @@ void check_ascii_outside_strings(std::string_view text, const std::string& name)
         }
         if (c == '#') {
           in = In::comment;
-        } else if ((c == '"' || c == '\'') &&
-                   std::string_view("=[,{.").find(last_code) == std::string_view::npos &&
-                   last_code != '\0') {
+        } else if ((c == '"' || c == '\'') && !string_may_start()) {
           last_code = c;  // a quote inside a bare token: not a string
         } else if (rest.starts_with("\"\"\"")) {
           in = In::multi_basic;
-          i += 2;
-          column += 2;
+          skip_two();
         } else if (rest.starts_with("'''")) {
           in = In::multi_literal;
-          i += 2;
-          column += 2;
+          skip_two();
         } else if (c == '"') {
           in = In::basic;
         } else if (c == '\'') {
@@ -101,27 +112,19 @@ void check_ascii_outside_strings(std::string_view text, const std::string& name)
           }
           if (i + 1 < text.size() && text[i + 1] != '\n') ++i;
         } else if (in == In::basic && c == '"') {
-          in = In::code;
-          last_code = c;
+          back_to_code();
         } else if (in == In::multi_basic && rest.starts_with("\"\"\"")) {
-          in = In::code;
-          last_code = c;
-          i += 2;
-          column += 2;
+          back_to_code();
+          skip_two();
         }
         break;
       case In::literal:
-        if (c == '\'') {
-          in = In::code;
-          last_code = c;
-        }
+        if (c == '\'') back_to_code();
         break;
       case In::multi_literal:
         if (rest.starts_with("'''")) {
-          in = In::code;
-          last_code = c;
-          i += 2;
-          column += 2;
+          back_to_code();
+          skip_two();
         }
         break;
     }

@@ -4,6 +4,7 @@
 
 #include <filesystem>
 
+#include "fresh_dir.h"
 #include "io/error.h"
 #include "qs/study/study.h"
 #include "text/files.h"
@@ -13,10 +14,7 @@ namespace {
 namespace fs = std::filesystem;
 
 fs::path fresh_dir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("qs_inputs_test_" + name);
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
+  return test::fresh_dir("qs_inputs_test_", name);
 }
 
 StudySpec with_inputs(const std::string& json) {

@@ -6,15 +6,14 @@
 #include <fstream>
 #include <set>
 
+#include "fresh_dir.h"
+
 namespace qs::study {
 namespace {
 namespace fs = std::filesystem;
 
 fs::path fresh_dir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("qs_sweep_test_" + name);
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
+  return test::fresh_dir("qs_sweep_test_", name);
 }
 
 std::vector<Task> counting_tasks(const fs::path& root, int n, std::atomic<int>& runs) {
