@@ -105,6 +105,7 @@ int main(int argc, char** argv) {
   double late_solve_seconds = 0.0, late_updates = 0.0;
   std::vector<std::pair<double, double>> ke_series;
   long capped = 0;
+  std::vector<std::pair<long, double>> capped_at;  // (step, final residual) of capped steps
   const auto start = std::chrono::steady_clock::now();
   for (long s = 0; s < steps; ++s) {
     world.step();
@@ -112,6 +113,7 @@ int main(int argc, char** argv) {
     sweeps += st.sweeps;
     updates += static_cast<double>(st.sweeps) * st.candidates;
     capped += st.hit_cap ? 1 : 0;
+    if (st.hit_cap) capped_at.emplace_back(s, st.residual);
     solve_seconds += st.seconds_solve;
     if (2 * s >= steps) {  // the second half: the settled pile
       late_solve_seconds += st.seconds_solve;
@@ -130,6 +132,8 @@ int main(int argc, char** argv) {
   std::printf("loop_seconds %.4f\nseconds_per_step %.6g\nsweeps_per_step %.2f\n", wall,
               wall / static_cast<double>(steps), sweeps / static_cast<double>(steps));
   std::printf("steps_capped %ld\ncontact_updates_per_second %.4g\n", capped, updates / wall);
+  for (const auto& [step, residual] : capped_at)  // one line a capped step: index, time, residual
+    std::printf("capped_step %ld %.4g %.4g\n", step, static_cast<double>(step + 1) * dt, residual);
   std::printf("max_overlap_over_mean_radius %.5f\n",
               qs::max_overlap(world.model(), world.state()) / r_mean);
   std::printf("floor_force_over_weight %.5f\n", -loads[0].force.y / weight);
