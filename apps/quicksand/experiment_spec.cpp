@@ -24,7 +24,6 @@ void read_penetration(TableReader& t, qs::experiments::PenetrationParams& p) {
   p.force_over_cohesion = t.required_number("force_over_cohesion", positive,
                                             "the drive force over F_c, given by --force F");
   p.intruder.x_fraction = t.number("intruder_x", p.intruder.x_fraction, {0.0, 1.0, false, true});
-  p.floor_margin = t.number("floor_margin", p.floor_margin, non_negative);
   read_penetration_keys(t, p);
 }
 
@@ -113,6 +112,7 @@ void read_penetration_keys(TableReader& pen, qs::experiments::PenetrationParams&
   p.rest_speed = pen.number("rest_speed", p.rest_speed, positive);
   p.rest_time = pen.number("rest_time", p.rest_time, positive);
   p.max_time = pen.number("max_time", p.max_time, positive);
+  p.floor_margin = pen.number("floor_margin", p.floor_margin, non_negative);
   p.record_interval = pen.number("record_interval", p.record_interval, positive);
   p.fluid_viscosity = pen.number("fluid_viscosity", p.fluid_viscosity, non_negative);
   p.tolerance = pen.number("tolerance", p.tolerance, non_negative);

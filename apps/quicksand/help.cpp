@@ -129,7 +129,7 @@ bool print_command_help(const std::string& command, std::FILE* to) {
     std::fputs(
         "usage: quicksand study STUDY.toml [--set KEY=VALUE ...] [--out DIR] [--jobs N] [-q]\n"
         "       quicksand reproduce [--preset quick|standard|paper] [--set ...] [--out DIR] "
-        "[--jobs N]\n"
+        "[--jobs N] [-q]\n"
         "       mpirun -np K quicksand study STUDY.toml --out DIR   (a build with QS_MPI=ON)\n"
         "\n"
         "Default DIR: out/<study file name>, out/reproduce_<preset>.\n"

@@ -115,7 +115,7 @@ qs::study::StudySpec parse_study_spec(const std::string& text, const std::filesy
   TableReader shear = top.table("shear");
   x.shear = shear.boolean("enabled", x.shear);
   x.shear_params.depth_fractions =
-      read_number_list(shear, "depths", {0.0, 1.0, false, false}, x.shear_params.depth_fractions);
+      read_number_list(shear, "depths", {0.0, 1.0, true, true}, x.shear_params.depth_fractions);
   shear.finish();
   TableReader drag = top.table("drag");
   x.drag = drag.boolean("enabled", x.drag);

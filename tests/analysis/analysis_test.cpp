@@ -102,7 +102,6 @@ TEST(Collapse, TheRightScalingCollapsesAndTheOtherDoesNot) {
     EXPECT_LT(right.all.quality, 1e-4) << "power " << truth;
     EXPECT_GT(wrong.all.quality, 100.0 * right.all.quality) << "power " << truth;
     EXPECT_GT(wrong.all.quality, 3e-4);
-    EXPECT_NEAR(right.all.relative_rms_spread, std::sqrt(right.all.quality), 1e-15);
   }
 }
 

@@ -177,7 +177,7 @@ TEST(PowerLaw, FivePercentUpperSideIsDroppedWhenItReachesTheSmallestForce) {
 TEST(PowerLaw, NoisyDataRecoverThetaAndThresholdWithinTheirStatedErrors) {
   // 3 % log-normal noise on v, 12 forces from 0.5 to 3 F_c: over 300 realisations the truth lies
   // within one statistical error about 68 % of the time, and within the stated theta error
-  // (the larger of the +-5 % spread and the statistical error) at least as often.
+  // (the larger of the +-5 % spread and the statistical error) more often than that.
   Noise rng(2011);
   const auto forces = evenly_spaced(0.5, 3.0, 12);
   const int trials = 300;
@@ -193,7 +193,11 @@ TEST(PowerLaw, NoisyDataRecoverThetaAndThresholdWithinTheirStatedErrors) {
   EXPECT_LT(theta_in, 0.80 * trials);
   EXPECT_GT(threshold_in, 0.55 * trials);
   EXPECT_LT(threshold_in, 0.80 * trials);
-  EXPECT_GE(theta_stated_in, theta_in);
+  // The stated error is what the report prints: at least a one-sigma interval (the statistical
+  // error alone covers 64 % here, 191 of 300), and not so wide that it always holds the truth
+  // (268 of 300 measured; both bounds lie at least 5 binomial standard deviations from it).
+  EXPECT_GT(theta_stated_in, 0.68 * trials);
+  EXPECT_LT(theta_stated_in, 0.99 * trials);
 
   // And one realisation, as the report would see it: within two stated errors.
   const auto points = power_law_points(forces, paper_threshold, paper_exponent, 1.7, 0.03, rng);

@@ -103,6 +103,11 @@ TEST(Study, ErrorsInTheStudyFile) {
   expect_rejected(dir, study("syntax.toml", "[study]\nseeds = \n"), "syntax.toml:2:");
   expect_rejected(dir, study("pen.toml", "[penetration]\nmax_time = 0\n"),
                   "penetration.max_time: expected a finite number > 0, got 0");
+  // The study reads the penetrate command's keys (floor_margin too), with the same ranges.
+  expect_rejected(dir, study("floor.toml", "[penetration]\nfloor_margin = -1\n"),
+                  "penetration.floor_margin: expected a finite number >= 0, got -1");
+  expect_rejected(dir, study("depth.toml", "[shear]\ndepths = [0.5, 1.0]\n"),
+                  "shear.depths: expected every entry to be a finite number in (0, 1)");
   expect_rejected(dir, study("ok.toml", "") + " --set study.seeds=0",
                   "study.seeds: expected an integer in [1, 100000], got 0");
   expect_rejected(dir, "study " + (dir / "missing.toml").string(), "missing.toml: cannot read");

@@ -73,7 +73,16 @@ TEST(Rng, ShuffleIsAPermutationAndSeedDetermined) {
 TEST(Rng, DerivedSeedsDiffer) {
   EXPECT_NE(derive_seed(1, 1, 0), derive_seed(1, 1, 1));
   EXPECT_NE(derive_seed(1, 1, 0), derive_seed(1, 2, 0));
-  EXPECT_EQ(derive_seed(9, 4, 2), derive_seed(9, 4, 2));
+}
+
+// The seeds every stream is drawn from must not change between versions (results are reproduced
+// from a seed): mix64 is splitmix64's output function, whose first value from state 0 is the
+// published 0xe220a8397b1dcdaf, and derive_seed(9, 4, 2) = mix64(mix64(mix64(9) ^ 4) ^ 2), computed
+// with an independent implementation of the same formula.
+TEST(Rng, SeedsAreTheSplitmix64Values) {
+  static_assert(mix64(0) == 0xe220a8397b1dcdafULL);
+  EXPECT_EQ(mix64(0), 0xe220a8397b1dcdafULL);
+  EXPECT_EQ(derive_seed(9, 4, 2), 0x124e1fcf0ffccc80ULL);
 }
 
 }  // namespace

@@ -63,7 +63,6 @@ Curve three_phase(double v0, double t_a, double t_p, double t_d, double t_r, dou
 }
 
 TEST(Plateau, RecoversAKnownSlopeWithinItsStatedError) {
-  int checked = 0;
   for (std::uint64_t seed = 1; seed <= 10; ++seed) {
     const double v0 = -1.5;
     const Curve c = three_phase(v0, 2.0, 12.0, 2.0, 6.0, 0.15, 0.01, seed);
@@ -79,16 +78,18 @@ TEST(Plateau, RecoversAKnownSlopeWithinItsStatedError) {
     EXPECT_GE(p.t_begin, 2.0 - ramp - bin) << seed;
     EXPECT_LE(p.t_end, 14.0 + ramp + bin) << seed;
     EXPECT_GT(p.t_end - p.t_begin, 0.6 * 12.0) << seed;
-    ++checked;
   }
-  EXPECT_EQ(checked, 10);
 }
 
 TEST(Plateau, ShortPlateauAmongLongRampsIsStillFound) {
   const Curve c = three_phase(-3.0, 3.0, 5.0, 3.0, 1.0, 0.05, 0.005, 7);
   const Plateau p = find_plateau(c.t, c.y);
   ASSERT_TRUE(p.found);
-  EXPECT_NEAR(p.velocity, -3.0, std::max(p.error, 0.03));
+  // The stated error comes from the 5 % wobble: an rms of 0.05 |v0| / sqrt(2) over the window's
+  // few bins, about 0.01 |v0| (0.035 measured); it must stay below 2 % of |v0|, and the velocity
+  // within two of it of the truth.
+  EXPECT_LT(p.error, 0.02 * 3.0);
+  EXPECT_NEAR(p.velocity, -3.0, 2.0 * p.error);
 }
 
 TEST(Plateau, SteadyAccelerationHasNone) {

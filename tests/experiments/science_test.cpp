@@ -17,6 +17,7 @@
 #include "qs/experiments/penetration.h"
 #include "qs/experiments/prepare.h"
 #include "qs/experiments/shear.h"
+#include "ramp.h"
 
 namespace qs::experiments {
 namespace {
@@ -67,16 +68,25 @@ const PenetrationResult& run_at(double force_over_cohesion) {
 constexpr double kThreshold = 1.0;
 
 // Held near the surface at half the threshold (w/w_T small, hardly a bond broken, the floor far),
-// sunk at twice it (most of the weight above the intruder, bonds broken along its path).
+// sunk at twice it (most of the weight above the intruder, bonds broken along its path). The
+// threshold itself lies between the measured 0.84 and 1.2 F_thr: held at the one, sunk at the
+// other, by the same criteria.
+void expect_held(const PenetrationResult& r) {
+  EXPECT_LT(r.depth_weight_fraction, 0.1) << r.force_over_cohesion;
+  EXPECT_LE(r.bonds_broken, 5) << r.force_over_cohesion;
+  EXPECT_FALSE(r.reached_floor) << r.force_over_cohesion;
+}
+void expect_sunk(const PenetrationResult& r) {
+  EXPECT_GT(r.depth_weight_fraction, 0.5) << r.force_over_cohesion;
+  EXPECT_GT(r.bonds_broken, 20) << r.force_over_cohesion;
+  EXPECT_TRUE(r.has_plateau) << r.force_over_cohesion;
+}
+
 TEST(Science, HeldAtHalfTheThresholdSunkAtTwice) {
-  const PenetrationResult& half = run_at(0.5 * kThreshold);
-  EXPECT_LT(half.depth_weight_fraction, 0.1);
-  EXPECT_LE(half.bonds_broken, 5);
-  EXPECT_FALSE(half.reached_floor);
-  const PenetrationResult& twice = run_at(2.0 * kThreshold);
-  EXPECT_GT(twice.depth_weight_fraction, 0.5);
-  EXPECT_GT(twice.bonds_broken, 20);
-  EXPECT_TRUE(twice.has_plateau);
+  expect_held(run_at(0.5 * kThreshold));
+  expect_sunk(run_at(2.0 * kThreshold));
+  expect_held(run_at(0.84 * kThreshold));
+  expect_sunk(run_at(1.2 * kThreshold));
 }
 
 // Over three forces through the threshold (0.5, 0.84 and 1.2 F_thr): deeper and faster, each
@@ -94,32 +104,20 @@ TEST(Science, DepthAndVelocityGrowWithTheForce) {
   }
 }
 
-// The budget of a penetration past the threshold closes to 1 % of the input (eq. E12), and the
-// drive's work is F_d times the depth travelled.
+// The budget of a penetration past the threshold closes (eq. E12): the target is 1 % of the
+// input, and the work of each force is summed from the same impulses that move the bodies, so it
+// closes to round-off (about 1e-13 measured; 1e-9 allows for the sum over 10^4-10^5 steps). The
+// drive's work is F_d times the depth travelled (a constant force; the mid-step velocities differ
+// from the displacements by O(dt)), and the work against cohesion covers F_c d_c for every
+// broken bond.
 TEST(Science, EnergyBudgetClosesOnAPenetration) {
   const PenetrationResult& r = run_at(1.2 * kThreshold);
-  EXPECT_LT(std::abs(r.energy.residual()), 0.01 * r.energy.input());
+  EXPECT_LT(std::abs(r.energy.residual()), 1e-9 * r.energy.input());
   EXPECT_NEAR(r.energy.drive / (r.drive_force * r.depth), 1.0, 0.01);
-  EXPECT_GT(r.energy.bond_breaking, 0.0);
-}
-
-// The pull F(t) = W 2^(t/T) of eq. E7 (start_over_weight 1) on a free body of buoyant weight W:
-// it lifts from t = 0 with acceleration g_eff (2^(t/T) - 1), so the rise is
-//   g_eff [k^2 (2^(t/T) - 1) - k t - t^2 / 2],  k = T / ln 2,
-// and the body has escaped (risen by `escape`) at the t* where that equals it: F*/W = 2^(t*/T).
-double free_body_escape_over_weight(double doubling_time, double g_eff, double escape) {
-  const double k = doubling_time / std::log(2.0);
-  auto rise = [&](double t) {
-    return g_eff * (k * k * (std::exp2(t / doubling_time) - 1.0) - k * t - 0.5 * t * t);
-  };
-  double lo = 0.0, hi = 1.0;
-  while (rise(hi) < escape)
-    hi *= 2.0;
-  for (int i = 0; i < 200; ++i) {
-    const double mid = 0.5 * (lo + hi);
-    (rise(mid) < escape ? lo : hi) = mid;
-  }
-  return std::exp2(lo / doubling_time);
+  ASSERT_GT(r.bonds_broken, 0);
+  const Material& m = calibrated_sample().model().def.material;
+  EXPECT_GT(r.energy.bond_breaking + r.energy.cohesion_other,
+            0.9 * static_cast<double>(r.bonds_broken) * m.cohesion_force * m.cohesion_range);
 }
 
 // After the held penetration at half the threshold: the control without restored cohesion needs

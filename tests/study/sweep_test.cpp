@@ -4,7 +4,6 @@
 
 #include <atomic>
 #include <fstream>
-#include <set>
 
 #include "fresh_dir.h"
 
@@ -71,16 +70,21 @@ TEST(Sweep, RanksSplitTheTasksWithoutOverlap) {
   const fs::path root = fresh_dir("ranks");
   std::atomic<int> runs{0};
   const auto tasks = counting_tasks(root, 7, runs);
-  std::set<std::string> seen;
+  // Rank k of 3 takes tasks k, k + 3, ...: 3, 2 and 2 of the 7. Each rank runs its own share and
+  // none of the others' (a rank that ignored the split would run all 7, or find them complete).
+  const int share[3] = {3, 2, 2};
   for (int rank = 0; rank < 3; ++rank) {
     SweepOptions o;
     o.rank = rank;
     o.ranks = 3;
-    run_tasks(tasks, o);
+    const SweepOutcome r = run_tasks(tasks, o);
+    EXPECT_EQ(r.ran, share[rank]) << rank;
+    EXPECT_EQ(r.found_complete, 0) << rank;
+    for (std::size_t i = 0; i < tasks.size(); ++i)
+      EXPECT_EQ(task_complete(tasks[i].folder), static_cast<int>(i % 3) <= rank)
+          << rank << " " << i;
   }
   EXPECT_EQ(runs.load(), 7);
-  for (const Task& t : tasks)
-    EXPECT_TRUE(task_complete(t.folder));
 }
 
 TEST(Sweep, AFailingTaskIsReportedAndLeftIncomplete) {
