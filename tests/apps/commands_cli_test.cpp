@@ -5,6 +5,7 @@
 
 #include <filesystem>
 #include <string>
+#include <utility>
 
 #include "cli_fixture.h"
 
@@ -55,16 +56,20 @@ TEST(Prepare, SeedsWriteTheRangesOverTheSeeds) {
   EXPECT_EQ(rows[2].fields[0], "2");
   const Json ranges = json_of(out / "seeds.json");
   EXPECT_EQ(ranges.at("samples").get<int>(), 2);
-  double lo = 1, hi = 0;
-  for (const char* seed : {"seed_1", "seed_2"}) {
-    const double nu = json_of(out / seed / "summary.json").at("volume_fraction").get<double>();
-    lo = std::min(lo, nu);
-    hi = std::max(hi, nu);
+  // The ranges are those of the seeds' own summaries: the maximal density (before any removal)
+  // and the minimal one (every loose end removed).
+  for (const auto& [key, range] : {std::pair{"volume_fraction_before_removal", "max"},
+                                   std::pair{"volume_fraction_minimal", "min"}}) {
+    double lo = 1, hi = 0;
+    for (const char* seed : {"seed_1", "seed_2"}) {
+      const double nu = json_of(out / seed / "summary.json").at(key).get<double>();
+      lo = std::min(lo, nu);
+      hi = std::max(hi, nu);
+    }
+    const std::string name = std::string("volume_fraction_") + range;
+    EXPECT_EQ(ranges.at(name + "_low").get<double>(), lo) << key;
+    EXPECT_EQ(ranges.at(name + "_high").get<double>(), hi) << key;
   }
-  EXPECT_EQ(ranges.at("volume_fraction_max_low").get<double>(), lo);
-  EXPECT_EQ(ranges.at("volume_fraction_max_high").get<double>(), hi);
-  EXPECT_LE(ranges.at("volume_fraction_min_low").get<double>(),
-            ranges.at("volume_fraction_min_high").get<double>());
 }
 
 TEST(Prepare, ReplacesAnEarlierPreparationOnlyWhenAsked) {

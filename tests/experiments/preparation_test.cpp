@@ -118,10 +118,10 @@ TEST(Deposition, GrainsTouchWithoutOverlapAndFormALooseDeposit) {
     rad.push_back(d.radius);
   }
   // Ballistic deposition of sticking discs is loose: docs/model.md section 3 gives 0.36-0.39
-  // in the bulk.
+  // in the bulk (0.366 here; the deposit is fixed by its seed).
   const VolumeFraction vf = measure_volume_fraction(pos, rad, p.width, 2.0, 5.0);
-  EXPECT_GT(vf.bulk, 0.30);
-  EXPECT_LT(vf.bulk, 0.45);
+  EXPECT_GT(vf.bulk, 0.36);
+  EXPECT_LT(vf.bulk, 0.39);
 }
 
 }  // namespace
