@@ -177,7 +177,12 @@ def test_the_example_script_runs(tmp_path):
                            "--width", "8", "--force", "3", "--max-time", "0.5", "--quick"],
                           capture_output=True, text=True, env=dict(os.environ))
     assert done.returncode == 0, done.stderr
-    assert "penetration at F_d/F_c = 3" in done.stdout
-    assert "pull-out:" in done.stdout
+    # What it prints is what the run folders hold: w/w_T and the bonds of the penetration, the
+    # pull-out's F_pull / W_I.
+    pen = quicksand.load_run(str(out / "penetration"))["summary"]
+    pull = quicksand.load_run(str(out / "pullout"))["summary"]
+    assert ("penetration at F_d/F_c = 3: w/w_T = %.4f," % pen["depth_weight_fraction"]) in done.stdout
+    assert ("%d of %d bonds broken" % (pen["bonds_broken"], pen["bonds_initial"])) in done.stdout
+    assert ("= %.4g W_I" % pull["pull_force_over_weight"]) in done.stdout
     image = __import__("matplotlib.image", fromlist=["imread"]).imread(str(out / "velocity.png"))
     assert (image[..., :3] < 0.99).mean() > 0.02  # something is drawn

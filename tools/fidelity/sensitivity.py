@@ -60,6 +60,9 @@ ROWS = [
     ("Bo_1000", "settling Bo = 1000", ["settling.bond_number=1000"]),
     ("step_0.05", "step fraction 0.05", ["penetration.step_fraction=0.05"]),
     ("tol_1e-6", "penetration tolerance 1e-6", ["penetration.tolerance=1e-6"]),
+    # Between: at 1e-6 the steps after the intruder meets the compacted debris run to the sweep cap
+    # (docs/fidelity.md §3), which a row of 18 runs cannot afford on 2 cores.
+    ("tol_1e-5", "penetration tolerance 1e-5", ["penetration.tolerance=1e-5"]),
     # Not one factor: another calibration of the model family (docs/fidelity.md §4). The paper's
     # run names give an intruder weight of 0.07 F_c (docs/model.md §4); with mu_r = 1 the
     # densities need settling Bo 200, whose barely-stable Bo (about 110) puts that weight on an
