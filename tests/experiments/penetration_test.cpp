@@ -155,14 +155,15 @@ TEST(Penetration, EnergyBudgetCloses) {
   EXPECT_LT(std::abs(e.residual()), 1e-9 * e.input());
   EXPECT_NEAR(e.drive / (r.drive_force * r.depth), 1.0, 0.01);
   // The work the engine measured against cohesion (bond_breaking + cohesion_other, summed from
-  // the contact forces, not from the count of broken bonds) is at least F_c d_c a broken bond, less
-  // what the bonds that were partly open at the start could give back, and more only by what
-  // the bonds left open and the steps' overshoot past d_c took.
+  // the contact forces, not from the count of broken bonds) is F_c d_c a broken bond, less what the
+  // bonds partly open at the start give back, plus the overshoot of the step that breaks a bond:
+  // the step bound here (step_fraction 1) moves every bonded disc at most d_c a step, so a pair
+  // opens at most 2 d_c past d_c, and the bound is 3 F_c d_c a bond. Measured: 1.28.
   const Material& m = small_sample().model().def.material;
   const double per_bond = m.cohesion_force * m.cohesion_range;
   const double cohesive_work = e.bond_breaking + e.cohesion_other;
   EXPECT_GT(cohesive_work, 0.9 * static_cast<double>(r.bonds_broken) * per_bond) << cohesive_work;
-  EXPECT_LT(cohesive_work, 1.5 * static_cast<double>(r.bonds_broken) * per_bond) << cohesive_work;
+  EXPECT_LT(cohesive_work, 3.0 * static_cast<double>(r.bonds_broken) * per_bond) << cohesive_work;
   EXPECT_GT(e.grain_gravity, 0.0);  // the network fell
   for (double dissipated : {e.rolling, e.sliding, e.impact})
     EXPECT_GT(dissipated, 0.01 * e.input());
