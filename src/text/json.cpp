@@ -20,7 +20,8 @@ void write_json_file(const std::filesystem::path& path, const Json& value) {
 Json parse_json(std::string_view text, const std::string& source) {
   try {
     return Json::parse(text);
-  } catch (const Json::parse_error& e) {
+  } catch (const Json::exception& e) {
+    // parse_error, and out_of_range for a number beyond a double (1e999): both are bad input.
     throw std::runtime_error(source + ": not valid JSON: " + e.what());
   }
 }

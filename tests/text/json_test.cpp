@@ -73,5 +73,20 @@ TEST(JsonParser, IsStrict) {
   EXPECT_EQ(parse_json("{\"a\": [1, 2.5, null, true]}", "ok").dump(), "{\"a\":[1,2.5,null,true]}");
 }
 
+// A number beyond a double is out_of_range in nlohmann-json, not a parse_error: it is bad input
+// too, reported with the file's name (found by fuzzing a sample folder's summary.json).
+TEST(JsonParser, NumberBeyondADoubleIsAnInputError) {
+  for (const char* bad : {"{\"a\": 1e999}", "{\"a\": -0.45542568549E2096}"}) {
+    try {
+      parse_json(bad, "summary.json");
+      ADD_FAILURE() << "accepted " << bad;
+    } catch (const std::runtime_error& e) {
+      EXPECT_NE(std::string(e.what()).find("summary.json: not valid JSON"), std::string::npos)
+          << e.what();
+    }
+  }
+  EXPECT_EQ(parse_json("{\"a\": 1e308}", "ok").at("a").get<double>(), 1e308);
+}
+
 }  // namespace
 }  // namespace qs::text
