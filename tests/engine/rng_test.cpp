@@ -80,7 +80,6 @@ TEST(Rng, DerivedSeedsDiffer) {
 // published 0xe220a8397b1dcdaf, and derive_seed(9, 4, 2) = mix64(mix64(mix64(9) ^ 4) ^ 2), computed
 // with an independent implementation of the same formula.
 TEST(Rng, SeedsAreTheSplitmix64Values) {
-  static_assert(mix64(0) == 0xe220a8397b1dcdafULL);
   EXPECT_EQ(mix64(0), 0xe220a8397b1dcdafULL);
   EXPECT_EQ(derive_seed(9, 4, 2), 0x124e1fcf0ffccc80ULL);
 }

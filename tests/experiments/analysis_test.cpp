@@ -87,9 +87,9 @@ TEST(Plateau, ShortPlateauAmongLongRampsIsStillFound) {
   ASSERT_TRUE(p.found);
   // The stated error comes from the 5 % wobble: an rms of 0.05 |v0| / sqrt(2) over the window's
   // few bins, about 0.01 |v0| (0.035 measured); it must stay below 2 % of |v0|, and the velocity
-  // within two of it of the truth.
+  // within it of the truth, as for the long plateau above.
   EXPECT_LT(p.error, 0.02 * 3.0);
-  EXPECT_NEAR(p.velocity, -3.0, 2.0 * p.error);
+  EXPECT_NEAR(p.velocity, -3.0, p.error);
 }
 
 TEST(Plateau, SteadyAccelerationHasNone) {
