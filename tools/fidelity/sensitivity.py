@@ -53,8 +53,13 @@ ROWS = [
     ("R_I_8", "R_I = 8⟨r⟩ (800 grains, width 32)",
      ["penetration.intruder_radius_factor=8.0", "deposition.grains=800", "deposition.width=32.0"]),
     ("N_1500", "1500 grains, width 40", ["deposition.grains=1500", "deposition.width=40.0"]),
-    ("N_4000", "4000 grains, width 40 (2 seeds, 4 forces)",
-     ["deposition.grains=4000", "deposition.width=40.0", "study.seeds=2", "study.forces=[0.4, 0.8, 1.6, 2.5]"]),
+    # One seed and four forces: a 4000-grain run costs about six times a 1500-grain one.
+    ("N_4000", "4000 grains, width 40 (1 seed, 4 forces)",
+     ["deposition.grains=4000", "deposition.width=40.0", "study.seeds=1", "study.forces=[0.4, 0.8, 1.6, 2.5]"]),
+    # Not one factor: the paper preset's sample (1500 grains, width 40) at its settling Bo of 1000,
+    # which brings nu_max back to the paper's range (docs/fidelity.md §5).
+    ("N_1500_Bo_1000", "1500 grains, width 40, settling Bo = 1000 (the paper preset's sample)",
+     ["deposition.grains=1500", "deposition.width=40.0", "settling.bond_number=1000"]),
     ("Bo_400", "settling Bo = 400", ["settling.bond_number=400"]),
     ("Bo_500", "settling Bo = 500", ["settling.bond_number=500"]),
     ("Bo_1000", "settling Bo = 1000", ["settling.bond_number=1000"]),
