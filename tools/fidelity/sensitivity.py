@@ -53,7 +53,8 @@ ROWS = [
     ("R_I_8", "R_I = 8⟨r⟩ (800 grains, width 32)",
      ["penetration.intruder_radius_factor=8.0", "deposition.grains=800", "deposition.width=32.0"]),
     ("N_1500", "1500 grains, width 40", ["deposition.grains=1500", "deposition.width=40.0"]),
-    # One seed and four forces: a 4000-grain run costs about six times a 1500-grain one.
+    # One seed and four forces: a 4000-grain run takes up to 37 min, three times a 1500-grain run on
+    # average (docs/fidelity.md §3).
     ("N_4000", "4000 grains, width 40 (1 seed, 4 forces)",
      ["deposition.grains=4000", "deposition.width=40.0", "study.seeds=1", "study.forces=[0.4, 0.8, 1.6, 2.5]"]),
     # Not one factor: the paper preset's sample (1500 grains, width 40) at its settling Bo of 1000,
