@@ -62,8 +62,10 @@ bool StallMeter::stalled(int sweeps_done) const {
   if (forced_fallback_sweep < 0) return false;
   if (forced_fallback_sweep > 0) return sweeps_done >= forced_fallback_sweep;
   if (sweeps_done < stall_sweeps) return false;
-  const std::chrono::duration<double> total = std::chrono::steady_clock::now() - start;
-  return std::chrono::duration<double>(waited).count() > stall_fraction * total.count();
+  const auto total = std::chrono::steady_clock::now() - start;
+  if (total < stall_min_time) return false;
+  return std::chrono::duration<double>(waited).count() >
+         stall_fraction * std::chrono::duration<double>(total).count();
 }
 
 int guarded_threads(int threads) {

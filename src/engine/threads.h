@@ -132,10 +132,16 @@ auto run_on_threads(int workers, Body&& body) {
 
 // The guard of a threaded solve against a busy machine (kernel_coloured.cpp, kernel_domains.cpp).
 // On a busy machine a worker that loses its core holds up every barrier of every sweep. When
-// thread 0 has spent more than stall_fraction of a solve's first stall_sweeps sweeps or more
-// waiting at the barriers past their spin, the solve goes on on thread 0 alone, and so do the
-// calling thread's next serial_solves solves before threads are tried again. Any thread count
-// gives the same bits in both kernels, so the guard changes the wall time only.
+// thread 0 has spent more than stall_fraction of a solve's first stall_sweeps sweeps or more, and
+// of at least stall_min_time, waiting at the barriers past their spin, the solve goes on on
+// thread 0 alone, and so do the calling thread's next serial_solves solves before threads are
+// tried again. Any thread count gives the same bits in both kernels, so the guard changes the
+// wall time only. The minimum time keeps a single late wake-up of a worker (a vCPU woken from
+// idle takes up to a millisecond or so) from sending a solve of a few sweeps home on an idle
+// machine: without it the domain kernel fell back in 20-40 of the 3000 solves of
+// settle2d_jitter_4000 on the idle 2-core VM and so ran a third of them on one thread; a
+// stalled machine costs a timeslice (milliseconds) a barrier, so it still trips the guard within
+// a few sweeps (docs/decisions/0013-performance-levers.md).
 //
 // The protocol, the same in both kernels: before sweep s thread 0 may write s into
 // `serial_after`; every worker reads it after the last barrier of sweep s, which makes the write
@@ -145,6 +151,7 @@ auto run_on_threads(int workers, Body&& body) {
 constexpr int stall_sweeps = 4;
 constexpr double stall_fraction = 0.5;
 constexpr int serial_solves = 32;
+constexpr std::chrono::milliseconds stall_min_time{5};
 
 // Thread 0's measure of one threaded solve: its waits at the barriers past their spin against the
 // time of the solve so far.

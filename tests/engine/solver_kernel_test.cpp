@@ -12,6 +12,7 @@
 
 #include "engine/coloured.h"
 #include "engine/fast_rows.h"
+#include "engine/threads.h"
 #include "qs/diagnostics.h"
 #include "scenes.h"
 
@@ -341,6 +342,29 @@ TEST(SolverKernel, DomainKernelFallingBackToOneThreadKeepsTheBits) {
   EXPECT_EQ(one, two);
   EXPECT_EQ(one, three);
   EXPECT_GT(detail::stall_fallbacks(), before);
+}
+
+// The guard's measure (src/engine/threads.h): a solve is stalled when thread 0 waited past the
+// spin for more than half of it, after at least stall_sweeps sweeps and stall_min_time. A
+// millisecond of waiting in a solve of two milliseconds (one late wake-up of a worker) is not a
+// stall, however large its share; the same share of a long solve is; a long solve that waited a
+// quarter of its time is not; nor is one of fewer sweeps than stall_sweeps.
+TEST(SolverKernel, StallGuardNeedsHalfOfTheSolveAndItsMinimumTime) {
+  using namespace std::chrono;
+  const auto now = steady_clock::now();
+  detail::StallMeter brief;
+  brief.start = now - milliseconds(2);
+  brief.waited = microseconds(1900);
+  EXPECT_FALSE(brief.stalled(10));
+  detail::StallMeter long_stall;
+  long_stall.start = now - seconds(1);
+  long_stall.waited = milliseconds(900);
+  EXPECT_TRUE(long_stall.stalled(10));
+  EXPECT_FALSE(long_stall.stalled(detail::stall_sweeps - 1));
+  detail::StallMeter long_busy;
+  long_busy.start = now - seconds(1);
+  long_busy.waited = milliseconds(250);
+  EXPECT_FALSE(long_busy.stalled(10));
 }
 
 // With Anderson mixing the solve runs on one thread whatever `threads` says: same bits.
