@@ -64,8 +64,7 @@ bool StallMeter::stalled(int sweeps_done) const {
   if (sweeps_done < stall_sweeps) return false;
   const auto total = std::chrono::steady_clock::now() - start;
   if (total < stall_min_time) return false;
-  return std::chrono::duration<double>(waited).count() >
-         stall_fraction * std::chrono::duration<double>(total).count();
+  return waited > stall_fraction * total;
 }
 
 int guarded_threads(int threads) {

@@ -136,12 +136,9 @@ auto run_on_threads(int workers, Body&& body) {
 // of at least stall_min_time, waiting at the barriers past their spin, the solve goes on on
 // thread 0 alone, and so do the calling thread's next serial_solves solves before threads are
 // tried again. Any thread count gives the same bits in both kernels, so the guard changes the
-// wall time only. The minimum time keeps a single late wake-up of a worker (a vCPU woken from
-// idle takes up to a millisecond or so) from sending a solve of a few sweeps home on an idle
-// machine: without it the domain kernel fell back in 20-40 of the 3000 solves of
-// settle2d_jitter_4000 on the idle 2-core VM and so ran a third of them on one thread; a
-// stalled machine costs a timeslice (milliseconds) a barrier, so it still trips the guard within
-// a few sweeps (docs/decisions/0013-performance-levers.md).
+// wall time only. The minimum time keeps one late wake-up of a worker on an idle machine from
+// counting as a stall; a busy machine costs a timeslice (milliseconds) a barrier, so it still
+// trips the guard within a few sweeps (measured in docs/decisions/0013-performance-levers.md).
 //
 // The protocol, the same in both kernels: before sweep s thread 0 may write s into
 // `serial_after`; every worker reads it after the last barrier of sweep s, which makes the write
