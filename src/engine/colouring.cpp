@@ -2,6 +2,7 @@
 // a whole and for the domain kernel list by list.
 #include "colouring.h"
 
+#include <algorithm>
 #include <bit>
 
 namespace qs::detail {
@@ -84,22 +85,40 @@ DomainPlan& domain_workspace() {
   return p;
 }
 
+namespace {
+
+// The cost of a row in a sweep, in quarters of an idle row's: a row that carries a force, is
+// cohesive or starts closed is visited in full (2.25 times the cost of a row skipped after reading
+// V_n, measured on settle2d_jitter_4000; docs/decisions/0013-performance-levers.md).
+std::uint64_t row_cost(const ContactRow& r) {
+  const bool busy = r.rn != 0.0 || r.rt != 0.0 || r.m != 0.0 || r.shift != 0.0 || r.gap <= 0.0;
+  return busy ? 9 : 4;
+}
+
+}  // namespace
+
 void plan_domains(std::span<const ContactRow> rows, std::size_t discs, int domains, Rng& rng,
                   DomainPlan& plan) {
   const std::size_t n = rows.size();
   const std::size_t lists = static_cast<std::size_t>(domains) + 1;
-  // owner[disc] = its domain: the domain of the first row (in memory order) it is the first
-  // movable body of; discs that are no row's first body join the domain of the disc before.
+  // Domain d takes the rows (in memory order) from the first whose preceding cost reaches d /
+  // domains of the total; owner[disc] = the domain of the first row it is the first movable body
+  // of; discs that are no row's first body join the domain of the disc before.
+  std::uint64_t total = 0;
+  for (const ContactRow& r : rows)
+    total += row_cost(r);
   static thread_local std::vector<std::int32_t> owner;
   owner.assign(discs, -1);
-  for (int d = 0; d < domains; ++d) {
-    const std::size_t k0 = n * static_cast<std::size_t>(d) / static_cast<std::size_t>(domains);
-    const std::size_t k1 = n * static_cast<std::size_t>(d + 1) / static_cast<std::size_t>(domains);
-    for (std::size_t k = k0; k < k1; ++k) {
-      const ContactRow& r = rows[k];
-      const std::uint32_t a = movable(r.a, r.wa, r.ia, discs) ? r.a : r.b;
-      if (a < discs && owner[a] < 0) owner[a] = d;
-    }
+  std::uint64_t before = 0;
+  std::int32_t d = 0;
+  for (std::size_t k = 0; k < n; ++k) {
+    const ContactRow& r = rows[k];
+    while (d + 1 < domains && before * static_cast<std::uint64_t>(domains) >=
+                                  total * static_cast<std::uint64_t>(d + 1))
+      ++d;
+    before += row_cost(r);
+    const std::uint32_t a = movable(r.a, r.wa, r.ia, discs) ? r.a : r.b;
+    if (a < discs && owner[a] < 0) owner[a] = d;
   }
   std::int32_t last = 0;
   for (std::size_t i = 0; i < discs; ++i) {
@@ -108,14 +127,16 @@ void plan_domains(std::span<const ContactRow> rows, std::size_t discs, int domai
     else
       last = owner[i];
   }
+  // A row whose movable bodies all lie in one domain is interior to it; the others (between
+  // domains, or without a movable body) are the boundary, the last list.
   std::vector<std::vector<std::uint32_t>> list(lists);
   for (std::uint32_t k = 0; k < n; ++k) {
     const ContactRow& r = rows[k];
     const std::int32_t da = movable(r.a, r.wa, r.ia, discs) ? owner[r.a] : -1;
     const std::int32_t db = movable(r.b, r.wb, r.ib, discs) ? owner[r.b] : -1;
-    std::int32_t d = da >= 0 ? da : db;
-    if ((da >= 0 && db >= 0 && da != db) || d < 0) d = domains;  // boundary
-    list[static_cast<std::size_t>(d)].push_back(k);
+    std::int32_t l = da >= 0 ? da : db;
+    if ((da >= 0 && db >= 0 && da != db) || l < 0) l = domains;  // boundary
+    list[static_cast<std::size_t>(l)].push_back(k);
   }
   plan.rng.clear();
   for (std::size_t l = 0; l < lists; ++l) {

@@ -22,7 +22,9 @@ constexpr int max_colours = 64;                // colours tracked in a 64-bit ma
 void colour_rows(std::span<const ContactRow> rows, std::size_t bodies, Rng& rng, Workspace& ws);
 
 // The domain kernel's plan (kernel_domains.cpp). The rows, in memory (pair-key) order, are cut
-// into `domains` runs of equal length; a domain owns the discs that its rows' first bodies span.
+// into `domains` runs of equal estimated cost (a row that carries a force, is cohesive or starts
+// closed 2.25 times one the sweep will likely skip; colouring.cpp); a domain owns the discs that
+// its rows' first bodies span.
 // A row whose movable bodies all belong to one domain is interior to it; any other row is a
 // boundary row. The rows are packed list by list (the interior rows of each domain, then the
 // boundary rows), each list grouped by colour (rows of a colour share no movable body) and in

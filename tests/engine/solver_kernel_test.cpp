@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "engine/coloured.h"
+#include "engine/colouring.h"
 #include "engine/fast_rows.h"
 #include "engine/threads.h"
 #include "qs/diagnostics.h"
@@ -328,6 +329,42 @@ TEST(SolverKernel, DomainKernelIsBitIdenticalForAnyThreadCount) {
   EXPECT_EQ(three, domains_fall(3, 3));
   detail::force_stall_fallback(0);
   EXPECT_NE(two, three);
+}
+
+// The domain kernel's cuts balance the rows' estimated cost (colouring.cpp): a row that carries
+// a force costs 9, an idle one (open, no force, not cohesive) 4. On a chain of 900 discs whose
+// first 450 rows carry a force, two domains split the cost 4050 + 1800 = 5850 at 2925, that is
+// after 325 loaded rows; with every row idle they split at 450. Each cut puts the one row
+// between the two domains on the boundary list.
+TEST(SolverKernel, DomainCutsBalanceTheEstimatedCostOfTheRows) {
+  auto rows_of_a_chain = [](int loaded) {
+    std::vector<ContactRow> rows(900);
+    for (std::uint32_t k = 0; k < rows.size(); ++k) {
+      ContactRow& r = rows[k];
+      r.a = k;
+      r.b = k + 1;
+      r.n = Vec2{1.0, 0.0};
+      r.wa = r.wb = r.ia = r.ib = 1.0;
+      r.gap = 0.01;
+      r.bias = 1.0;
+      if (static_cast<int>(k) < loaded) r.rn = 1.0;
+    }
+    return rows;
+  };
+  auto sizes = [](const detail::DomainPlan& plan) {
+    std::vector<std::uint32_t> size;
+    for (const auto& begin : plan.begin)
+      size.push_back(begin.back() - begin.front());
+    return size;
+  };
+  Rng rng(5);
+  detail::DomainPlan plan;
+  const std::vector<ContactRow> half = rows_of_a_chain(450);
+  detail::plan_domains(half, 901, 2, rng, plan);
+  EXPECT_EQ(sizes(plan), (std::vector<std::uint32_t>{324, 575, 1}));
+  const std::vector<ContactRow> idle = rows_of_a_chain(0);
+  detail::plan_domains(idle, 901, 2, rng, plan);
+  EXPECT_EQ(sizes(plan), (std::vector<std::uint32_t>{449, 450, 1}));
 }
 
 // The guard in the domain kernel: thread 0 taking every domain over after the second sweep gives
