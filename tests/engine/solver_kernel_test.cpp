@@ -382,9 +382,9 @@ TEST(SolverKernel, DomainKernelFallingBackToOneThreadKeepsTheBits) {
 }
 
 // The guard's measure (src/engine/threads.h): a solve is stalled when thread 0 waited past the
-// spin for more than half of it, after at least stall_sweeps sweeps and stall_min_time. A
-// millisecond of waiting in a solve of two milliseconds (one late wake-up of a worker) is not a
-// stall, however large its share; the same share of a long solve is; a long solve that waited a
+// spin for more than half of it, after at least stall_sweeps sweeps and stall_min_time. 1.9 ms
+// of waiting in a solve of 2 ms (one late wake-up of a worker) is not a stall, however large its
+// share; the same share of a long solve is; a long solve that waited a
 // quarter of its time is not; nor is one of fewer sweeps than stall_sweeps.
 TEST(SolverKernel, StallGuardNeedsHalfOfTheSolveAndItsMinimumTime) {
   using namespace std::chrono;
