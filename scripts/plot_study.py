@@ -510,7 +510,7 @@ def verdict(condition):
 
 
 def comparison_rows(rep):
-    """(quantity, paper, quicksand, agrees?) rows of the report's main table."""
+    """(quantity, paper, quicksand, agrees? with its test) rows of the report's main table."""
     rows = []
     s = rep.summary.get("samples")
     if s:
@@ -758,7 +758,7 @@ def markdown_table(head, rows):
     return "\n".join(out)
 
 
-COMPARISON_HEAD = ("quantity", "paper", "quicksand", "agrees?")
+COMPARISON_HEAD = ("quantity", "paper", "quicksand", "agrees? (the test, in brackets)")
 
 
 def write_comparison(rep):
