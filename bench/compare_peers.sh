@@ -180,7 +180,7 @@ with open(sys.argv[2], "w") as f:
     f.write("\n## Every run so far\n\nThe rows of compare_peers.csv, commits %s; medians over runs "
             "of different commands and loads.\n\n" % ", ".join(sorted({r["commit"] for r in rows})))
     table(f, rows)
-    f.write("\nRatios are of medians. Wall time is what the issue's targets name; user CPU time "
+    f.write("\nRatios are of medians. Wall time is what the targets name; user CPU time "
             "(all threads) is shown beside it because the cores may have been shared with other "
             "jobs (load average in the last column and per run in the CSV): with a load above the "
             "core count, wall time includes time the process waited for a core.\n")
