@@ -15,6 +15,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
+#include <iterator>
 #include <sstream>
 #include <string>
 #include <utility>
@@ -103,7 +104,17 @@ int main(int argc, char** argv) {
   const long steps = std::lround(total_time / dt);
   double sweeps = 0.0, updates = 0.0, solve_seconds = 0.0, peak_energy = 0.0;
   double late_solve_seconds = 0.0, late_updates = 0.0;
-  qs::StepStats stage_seconds;  // the stages' wall time summed over the run
+  // The stages of World::step other than the solve, in the order they run, and their wall time
+  // summed over the run.
+  constexpr std::pair<const char*, double qs::StepStats::*> other_stages[] = {
+      {"broad_phase", &qs::StepStats::seconds_broad_phase},
+      {"contacts", &qs::StepStats::seconds_contacts},
+      {"free_velocity", &qs::StepStats::seconds_free_velocity},
+      {"work", &qs::StepStats::seconds_work},
+      {"bonds", &qs::StepStats::seconds_bonds},
+      {"integrate", &qs::StepStats::seconds_integrate},
+      {"check", &qs::StepStats::seconds_check}};
+  double stage_seconds[std::size(other_stages)] = {};
   std::vector<std::pair<double, double>> ke_series;
   long capped = 0;
   std::vector<std::pair<long, double>> capped_at;  // (step, final residual) of capped steps
@@ -116,13 +127,8 @@ int main(int argc, char** argv) {
     capped += st.hit_cap ? 1 : 0;
     if (st.hit_cap) capped_at.emplace_back(s, st.residual);
     solve_seconds += st.seconds_solve;
-    stage_seconds.seconds_broad_phase += st.seconds_broad_phase;
-    stage_seconds.seconds_contacts += st.seconds_contacts;
-    stage_seconds.seconds_free_velocity += st.seconds_free_velocity;
-    stage_seconds.seconds_work += st.seconds_work;
-    stage_seconds.seconds_bonds += st.seconds_bonds;
-    stage_seconds.seconds_integrate += st.seconds_integrate;
-    stage_seconds.seconds_check += st.seconds_check;
+    for (std::size_t k = 0; k < std::size(other_stages); ++k)
+      stage_seconds[k] += st.*other_stages[k].second;
     if (2 * s >= steps) {  // the second half: the settled pile
       late_solve_seconds += st.seconds_solve;
       late_updates += static_cast<double>(st.sweeps) * st.candidates;
@@ -154,13 +160,10 @@ int main(int argc, char** argv) {
   std::printf("settled %d\n",
               world.last_stats().kinetic_energy < 1e-6 * peak_energy && max_speed < 0.02 ? 1 : 0);
   std::printf("solve_seconds %.4f\n", solve_seconds);
-  // The other stages of World::step, in the order they run (seconds over the run).
-  std::printf(
-      "stage_seconds broad_phase %.4f contacts %.4f free_velocity %.4f work %.4f bonds %.4f "
-      "integrate %.4f check %.4f\n",
-      stage_seconds.seconds_broad_phase, stage_seconds.seconds_contacts,
-      stage_seconds.seconds_free_velocity, stage_seconds.seconds_work, stage_seconds.seconds_bonds,
-      stage_seconds.seconds_integrate, stage_seconds.seconds_check);
+  std::printf("stage_seconds");
+  for (std::size_t k = 0; k < std::size(other_stages); ++k)
+    std::printf(" %s %.4f", other_stages[k].first, stage_seconds[k]);
+  std::printf("\n");
   // Solver throughput over the second half of the run (contact row visits per second).
   std::printf("late_updates_per_solve_second %.4g\n", late_updates / late_solve_seconds);
   if (!out_dir.empty()) {
