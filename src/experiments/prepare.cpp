@@ -94,20 +94,43 @@ TrialRecord test_stability(const World& sample, double fc, double time,
 
 int remove_loose_ends_from(World& world, Removal removal, double target, std::uint64_t seed) {
   if (removal == Removal::none) return 0;
-  const VolumeFraction vf = measure_volume_fraction(world);
+  VolumeFraction vf = measure_volume_fraction(world);
   if (removal == Removal::to_target && vf.bulk <= target) return 0;
-  // The band is held where it was before removal; the removal stops at the first grain that
-  // brings the band's area fraction to the target.
   const WorldDef& def = world.model().def;
-  const double band = (vf.band_high - vf.band_low) * (def.x_max - def.x_min);
-  double band_area = vf.bulk * band;
+  const double width = def.x_max - def.x_min;
   const auto& pos = world.state().position;
   const auto& rad = world.model().radius;
+  // The band's area is updated grain by grain while the band stays where it was measured; when
+  // that estimate reaches the target, the grains left are measured as the sample will be (the
+  // surface, and so the band, moves as top grains go), and the removal goes on from the new band
+  // until the measured fraction reaches the target.
+  double band = (vf.band_high - vf.band_low) * width;
+  double band_area = vf.bulk * band;
+  std::vector<std::uint8_t> gone(pos.size(), 0);
+  auto measure_left = [&] {
+    std::vector<Vec2> p;
+    std::vector<double> r;
+    double d = 0.0;
+    for (std::size_t i = 0; i < pos.size(); ++i) {
+      if (gone[i]) continue;
+      p.push_back(pos[i]);
+      r.push_back(rad[i]);
+      d += 2.0 * rad[i];
+    }
+    d = r.empty() ? 1.0 : d / static_cast<double>(r.size());
+    return measure_volume_fraction(p, r, width, 2.0 * d, 5.0 * d);
+  };
   std::function<bool(int)> keep_going;
   if (removal == Removal::to_target) {
     keep_going = [&](int node) {
+      gone[node] = 1;
       band_area -= disc_area_in_band(pos[node].y, rad[node], vf.band_low, vf.band_high);
-      return band_area / band > target;
+      if (band_area / band > target) return true;
+      vf = measure_left();
+      if (vf.bulk <= target) return false;
+      band = (vf.band_high - vf.band_low) * width;
+      band_area = vf.bulk * band;
+      return true;
     };
   }
   const std::vector<int> removed = remove_loose_ends(closed_contact_graph(world), seed, keep_going);

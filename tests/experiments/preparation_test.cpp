@@ -5,6 +5,7 @@
 #include <numbers>
 #include <set>
 
+#include "qs/experiments/prepare.h"
 #include "qs/experiments/sample.h"
 
 namespace qs::prep {
@@ -122,6 +123,43 @@ TEST(Deposition, GrainsTouchWithoutOverlapAndFormALooseDeposit) {
   const VolumeFraction vf = measure_volume_fraction(pos, rad, p.width, 2.0, 5.0);
   EXPECT_GT(vf.bulk, 0.36);
   EXPECT_LT(vf.bulk, 0.39);
+}
+
+// Removal to a target measures the sample as it is: where taking the top grains away lowers the
+// surface, the band moves down with it. Here a square lattice (20 x 20 touching discs, fraction
+// pi/4) carries five upright chains of 20 discs in five of the ten 2-wide bins, so the surface
+// height is 30, the band [5, 25] and the fraction 0.638; only the chains' tops are loose. Eaten
+// from their tops, the chains take the surface and the band down into the lattice, and the
+// measured fraction rises towards pi/4 while the band it started from empties: a removal that
+// kept that band would stop at 0.60 with chain stubs left and the sample at about 0.78. The
+// target cannot be reached, so every loose end goes.
+TEST(LooseEnds, RemovalToATargetMeasuresTheBandWhereTheSurfaceIs) {
+  WorldDef def;
+  def.periodic_x = true;
+  def.x_min = 0.0;
+  def.x_max = 20.0;
+  World world(def);
+  world.add_wall({WallShape::half_plane, {0.0, 0.0}, {0.0, 1.0}, {}});
+  auto disc = [&](double x, double y) {
+    DiscDef d;
+    d.radius = 0.5;
+    d.position = {x, y};
+    world.add_disc(d);
+  };
+  for (int row = 0; row < 20; ++row)
+    for (int col = 0; col < 20; ++col)
+      disc(col + 0.5, row + 0.5);
+  for (int chain = 0; chain < 5; ++chain)
+    for (int k = 0; k < 20; ++k)
+      disc(4.0 * chain + 0.5, 20.5 + k);
+  world.step();  // the contacts of the structure as it stands
+  const VolumeFraction before = measure_volume_fraction(world);
+  ASSERT_NEAR(before.surface_height, 30.0, 1e-6);
+  ASSERT_NEAR(before.bulk,
+              (15.0 * 20.0 * std::numbers::pi / 4.0 + 25.0 * std::numbers::pi / 4.0) / 400.0, 1e-3);
+  const int removed = remove_loose_ends_from(world, Removal::to_target, 0.60, 7);
+  EXPECT_EQ(removed, 100);  // every chain disc
+  EXPECT_NEAR(measure_volume_fraction(world).bulk, std::numbers::pi / 4.0, 1e-3);
 }
 
 }  // namespace

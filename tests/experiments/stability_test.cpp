@@ -92,14 +92,16 @@ TEST_F(PreparedSample, RemovalStopsAtTheTargetVolumeFraction) {
   for (int i = 0; i < g.nodes; ++i)
     loose += (coordination[i] + g.wall_contacts[i] == 1) ? 1 : 0;
   EXPECT_EQ(loose, 0);
-  // The removal stops at the first grain that brings the (fixed) band to the target: one grain's
-  // area over the band is ~0.001 here; the surface may move a little when top grains go.
+  // The removal stops at the first grain that brings the sample's measured fraction (its band
+  // moves with the surface) to the target: at or below it, by about one grain's area over the
+  // band (~0.001 here) and what the surface moves when that grain goes.
   const double target = 0.5 * (nu_min + nu_max);
   World part = *sample_;
   const int removed = remove_loose_ends_from(part, Removal::to_target, target, 7);
   EXPECT_GT(removed, 0);
   EXPECT_LT(removed, removed_all);
-  EXPECT_NEAR(measure_volume_fraction(part).bulk, target, 0.005);
+  EXPECT_LE(measure_volume_fraction(part).bulk, target);
+  EXPECT_GT(measure_volume_fraction(part).bulk, target - 0.005);
   const TrialRecord check = test_stability(part, report_->cohesion_force, 25.0, 0.05);
   EXPECT_TRUE(check.stable);
 }
