@@ -23,6 +23,10 @@ void read_preparation_tables(TableReader& top, qs::prep::PrepareParams& p) {
     dep.fail("width", "expected at least four grain radii (radius_max)");
   }
   p.deposition.density = dep.number("density", p.deposition.density, Range::positive());
+  p.deposition.layers = static_cast<int>(dep.integer("layers", p.deposition.layers, 1, 10000000));
+  if (p.deposition.layers > p.deposition.grains) {
+    dep.fail("layers", "expected at most grains (" + std::to_string(p.deposition.grains) + ")");
+  }
   p.deposition.seed =
       static_cast<std::uint64_t>(dep.integer("seed", static_cast<std::int64_t>(p.deposition.seed),
                                              0, std::numeric_limits<std::int64_t>::max()));

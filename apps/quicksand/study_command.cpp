@@ -45,6 +45,7 @@ qs::text::Json parameters_json(const qs::study::StudySpec& spec, int jobs, int r
           {"width", p.deposition.width},
           {"radius_min", p.deposition.radius_min},
           {"radius_max", p.deposition.radius_max},
+          {"layers", p.deposition.layers},
           {"friction", p.friction},
           {"rolling_friction", p.rolling_friction},
           {"rolling_length", p.rolling_length},

@@ -1,5 +1,6 @@
 #include "qs/experiments/prepare.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <numbers>
@@ -144,15 +145,38 @@ World prepare_maximal(const PrepareParams& p, PrepareReport& report, const Progr
     if (progress) progress(phase, f);
   };
   say("deposit", 0.0);
-  const std::vector<DiscDef> discs = deposit_ballistic(p.deposition);
-  World world = make_deposit_world(p, discs);
-  report.grains_deposited = static_cast<int>(discs.size());
-  report.deposit = measure_volume_fraction(world);
+  std::vector<DiscDef> grains = draw_grains(p.deposition);
+  const std::size_t n = grains.size();
+  const std::size_t layers =
+      static_cast<std::size_t>(std::clamp(p.deposition.layers, 1, p.deposition.grains));
+  auto layer_end = [&](std::size_t k) { return n * (k + 1) / layers; };
+  land_grains({}, {}, p.deposition.width, std::span(grains).first(layer_end(0)));
+  // Every grain sets the settling F_c (its mean weight), whichever layers are down yet.
+  World world = make_deposit_world(p, grains);
+  report.grains_deposited = static_cast<int>(n);
   report.mean_grain_weight = mean_grain_weight(world);
+  auto t = Clock::now();
+  if (layers > 1) {
+    std::vector<int> later(n - layer_end(0));
+    for (std::size_t i = 0; i < later.size(); ++i)
+      later[i] = static_cast<int>(layer_end(0) + i);
+    world.remove_discs(later);
+    // Each layer settles under the global criterion before the next one lands on it.
+    world.mutable_def().solver.velocity_tolerance = 0.0;
+    for (std::size_t k = 1; k < layers; ++k) {
+      say("deposit", static_cast<double>(k) / static_cast<double>(layers));
+      relax(world, p.collapse);
+      const std::span<DiscDef> layer =
+          std::span(grains).subspan(layer_end(k - 1), layer_end(k) - layer_end(k - 1));
+      land_grains(world.state().position, world.model().radius, p.deposition.width, layer);
+      for (const DiscDef& d : layer)
+        world.add_disc(d);
+    }
+  }
+  report.deposit = measure_volume_fraction(world);
 
   // Settling under gravity with cohesion on every pair within d_c.
   say("settle", 0.0);
-  auto t = Clock::now();
   world.mutable_def().solver.velocity_tolerance = 0.0;
   report.collapse = relax(world, p.collapse);
   world.mutable_def().solver.velocity_tolerance = p.velocity_tolerance;

@@ -39,6 +39,10 @@ TEST(Prepare, OneSampleAndItsSummary) {
                   "unknown key 'deposition.grain' (did you mean 'grains'?)");
   expect_rejected(dir, "prepare " + example("prepare.toml") + " --set deposition.radius_max=0.3",
                   "deposition.radius_max: expected a number >= radius_min");
+  expect_rejected(dir, "prepare " + example("prepare.toml") + " --set deposition.layers=601",
+                  "deposition.layers: expected at most grains (600)");
+  expect_rejected(dir, "prepare " + example("prepare.toml") + " --set deposition.layers=0",
+                  "deposition.layers: expected an integer in [1, 10000000], got 0");
   expect_rejected(dir, "prepare " + example("prepare.toml") + " --seeds 0",
                   "--seeds expects an integer in [1, 100000], got '0'");
 }

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <numbers>
 #include <set>
+#include <span>
 
 #include "qs/experiments/prepare.h"
 #include "qs/experiments/sample.h"
@@ -123,6 +124,50 @@ TEST(Deposition, GrainsTouchWithoutOverlapAndFormALooseDeposit) {
   const VolumeFraction vf = measure_volume_fraction(pos, rad, p.width, 2.0, 5.0);
   EXPECT_GT(vf.bulk, 0.36);
   EXPECT_LT(vf.bulk, 0.39);
+}
+
+// Eq. P1: a grain at horizontal offset dx from a disc of the deposit lands at
+// y_j + sqrt((r_i + r_j)^2 - dx^2), across the periodic edge too, and on the floor where nothing
+// is within reach.
+TEST(Deposition, AGrainLandsOnTheDiscBelowItAcrossThePeriodicEdge) {
+  const std::vector<Vec2> deposit = {{5.0, 3.0}, {0.2, 2.0}};
+  const std::vector<double> radii = {0.5, 0.4};
+  std::vector<DiscDef> grains(3);
+  grains[0].radius = 0.5;
+  grains[0].position = {5.3, 0.0};
+  grains[1].radius = 0.6;
+  grains[1].position = {9.9, 0.0};  // 0.3 from the disc at x = 0.2 across the edge of width 10
+  grains[2].radius = 0.45;
+  grains[2].position = {2.5, 0.0};  // nothing within reach: the floor
+  land_grains(deposit, radii, 10.0, grains);
+  EXPECT_NEAR(grains[0].position.y, 3.0 + std::sqrt(1.0 - 0.09), 1e-12);
+  EXPECT_NEAR(grains[1].position.y, 2.0 + std::sqrt(1.0 - 0.09), 1e-12);
+  EXPECT_NEAR(grains[2].position.y, 0.45, 1e-12);
+  EXPECT_EQ(grains[1].position.x, 9.9);
+}
+
+// Landing the grains in two parts, the second onto the first as it lies, is landing them at once:
+// a layer sees the deposit below it and nothing else.
+TEST(Deposition, LandingInTwoPartsIsLandingAtOnce) {
+  DepositionParams p;
+  p.grains = 400;
+  p.width = 20.0;
+  const std::vector<DiscDef> whole = deposit_ballistic(p);
+  std::vector<DiscDef> parts = draw_grains(p);
+  const std::span<DiscDef> first = std::span(parts).first(150);
+  land_grains({}, {}, p.width, first);
+  std::vector<Vec2> pos;
+  std::vector<double> rad;
+  for (const DiscDef& d : first) {
+    pos.push_back(d.position);
+    rad.push_back(d.radius);
+  }
+  land_grains(pos, rad, p.width, std::span(parts).subspan(150));
+  for (std::size_t i = 0; i < whole.size(); ++i) {
+    EXPECT_EQ(parts[i].position.x, whole[i].position.x) << i;
+    EXPECT_EQ(parts[i].position.y, whole[i].position.y) << i;
+    EXPECT_EQ(parts[i].radius, whole[i].radius) << i;
+  }
 }
 
 // Removal to a target measures the sample as it is: where taking the top grains away lowers the

@@ -106,5 +106,34 @@ TEST_F(PreparedSample, RemovalStopsAtTheTargetVolumeFraction) {
   EXPECT_TRUE(check.stable);
 }
 
+// A layered deposit (docs/preparation.md section 1): every grain lands, and the layers below the
+// last one have settled before it landed, so right after the last layer the deposit is denser
+// than the geometric deposit of the same grains (eq. P1), and holds every grain. Measured: 0.396
+// geometric, 0.426 layered; the bound asks for half that compaction.
+TEST(LayeredDeposition, EveryGrainLandsOnLayersThatSettled) {
+  PrepareParams p = small_sample();
+  p.deposition.grains = 200;
+  p.deposition.layers = 4;
+  p.tune_cohesion = false;
+  PrepareReport report;
+  const World world = prepare_maximal(p, report);
+  EXPECT_EQ(world.model().disc_count(), 200u);
+  EXPECT_EQ(report.grains_deposited, 200);
+  const std::vector<DiscDef> geometric = deposit_ballistic(p.deposition);
+  std::vector<Vec2> pos;
+  std::vector<double> rad;
+  for (const DiscDef& d : geometric) {
+    pos.push_back(d.position);
+    rad.push_back(d.radius);
+  }
+  const VolumeFraction whole_deposit =
+      measure_volume_fraction(pos, rad, p.deposition.width, 2.0, 5.0);
+  EXPECT_GT(report.deposit.bulk, whole_deposit.bulk + 0.015);
+  // The same grains (radii and x drawn from the seed), in the order they were drawn.
+  const std::vector<DiscDef> drawn = draw_grains(p.deposition);
+  for (std::size_t i = 0; i < drawn.size(); ++i)
+    ASSERT_EQ(world.model().radius[i], drawn[i].radius) << i;
+}
+
 }  // namespace
 }  // namespace qs::prep

@@ -61,6 +61,9 @@ ROWS = [
     # which brings nu_max back to the paper's range (docs/fidelity.md §5).
     ("N_1500_Bo_1000", "1500 grains, width 40, settling Bo = 1000 (the paper preset's sample)",
      ["deposition.grains=1500", "deposition.width=40.0", "settling.bond_number=1000"]),
+    # Not the paper's stated procedure but closer to [PRE11]'s simulated deposition: the grains
+    # land in ten layers, each settling before the next lands (docs/preparation.md section 1).
+    ("layers_10", "deposit in 10 layers, each settled", ["deposition.layers=10"]),
     ("Bo_400", "settling Bo = 400", ["settling.bond_number=400"]),
     ("Bo_500", "settling Bo = 500", ["settling.bond_number=500"]),
     ("Bo_1000", "settling Bo = 1000", ["settling.bond_number=1000"]),

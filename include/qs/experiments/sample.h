@@ -23,8 +23,18 @@ struct DepositionParams {
   double radius_max = 0.6;
   double density = 1.0;  // mass / area
   std::uint64_t seed = 1;
+  // Layers of the deposit: 1 drops every grain before the settling; L > 1 drops them in L equal
+  // layers, each landing on the previous ones as they settled (docs/preparation.md section 1).
+  int layers = 1;
 };
 
+// The grains of a deposit in the order they are dropped: radius, density and x drawn from the
+// seed (position.y is 0 until they land).
+std::vector<DiscDef> draw_grains(const DepositionParams& params);
+// Lands `grains` in order, each straight down at its x onto the floor y = 0, the discs of
+// `deposit` (positions and radii) and the grains landed before it. Periodic in x over [0, width).
+void land_grains(std::span<const Vec2> deposit, std::span<const double> radii, double width,
+                 std::span<DiscDef> grains);
 // Discs of a geometric ballistic deposit on the floor y = 0 (no dynamics).
 std::vector<DiscDef> deposit_ballistic(const DepositionParams& params);
 
