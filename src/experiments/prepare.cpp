@@ -147,8 +147,8 @@ World prepare_maximal(const PrepareParams& p, PrepareReport& report, const Progr
   say("deposit", 0.0);
   std::vector<DiscDef> grains = draw_grains(p.deposition);
   const std::size_t n = grains.size();
-  const std::size_t layers =
-      static_cast<std::size_t>(std::clamp(p.deposition.layers, 1, p.deposition.grains));
+  const std::size_t layers = std::clamp<std::size_t>(
+      static_cast<std::size_t>(std::max(p.deposition.layers, 1)), 1, std::max<std::size_t>(n, 1));
   auto layer_end = [&](std::size_t k) { return n * (k + 1) / layers; };
   land_grains({}, {}, p.deposition.width, std::span(grains).first(layer_end(0)));
   // Every grain sets the settling F_c (its mean weight), whichever layers are down yet.
