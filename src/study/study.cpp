@@ -588,6 +588,15 @@ void flatten(const text::Json& j, const std::string& key, std::map<std::string, 
   out[key] = j.dump();
 }
 
+// Whether the array `longer` starts with every element of `shorter`, in order.
+bool extends_list(const text::Json& shorter, const text::Json& longer) {
+  if (!shorter.is_array() || !longer.is_array() || longer.size() < shorter.size()) return false;
+  for (std::size_t i = 0; i < shorter.size(); ++i) {
+    if (shorter[i].dump() != longer[i].dump()) return false;
+  }
+  return true;
+}
+
 }  // namespace
 
 void claim_study_inputs(const fs::path& out, const StudySpec& spec) {
@@ -609,6 +618,10 @@ void claim_study_inputs(const fs::path& out, const StudySpec& spec) {
       const std::string before = a == was.end() ? "(absent)" : a->second;
       const std::string after = b == now.end() ? "(absent)" : b->second;
       if (before == after) continue;
+      if (k == "study.densities" && a != was.end() && b != now.end() &&
+          extends_list(made["study"]["densities"], inputs["study"]["densities"])) {
+        continue;  // densities appended: the same tasks and more
+      }
       throw io::InputError(out.string() + ": its tasks were made with " + k + " = " + before +
                            " (" + inputs_file + "), this study has " + after +
                            "; use another --out, or remove the folder to start again");

@@ -59,5 +59,29 @@ TEST(StudyInputs, SameInputsAndMoreSeedsAreTakenOtherInputsRefused) {
   EXPECT_EQ(error_of(out, with_inputs(base)), "");
 }
 
+TEST(StudyInputs, DensitiesAppendedAreTakenInsertedOrDroppedRefused) {
+  const fs::path out = fresh_dir("densities");
+  auto with = [](const std::string& densities) {
+    return with_inputs(R"({"study": {"densities": )" + densities + R"(, "forces": [0.5]}})");
+  };
+  EXPECT_EQ(error_of(out, with(R"(["max"])")), "");
+  EXPECT_EQ(error_of(out, with(R"(["max", 0.4])")), "");  // appended: the same tasks and more
+  EXPECT_EQ(error_of(out, with(R"(["max", 0.4, "min"])")), "");
+  const std::string inserted = error_of(out, with(R"(["max", 0.35, 0.4, "min"])"));
+  EXPECT_NE(inserted.find("study.densities = [\"max\",0.4,\"min\"] (inputs.json)"),
+            std::string::npos)
+      << inserted;
+  const std::string dropped = error_of(out, with(R"(["max", 0.4])"));
+  EXPECT_NE(dropped.find("study.densities = [\"max\",0.4,\"min\"] (inputs.json)"),
+            std::string::npos)
+      << dropped;
+  const std::string first = error_of(out, with(R"([0.4, "max", 0.4, "min"])"));
+  EXPECT_NE(first.find("study.densities"), std::string::npos) << first;
+  // Appending does not excuse another key.
+  const std::string other = error_of(
+      out, with_inputs(R"({"study": {"densities": ["max", 0.4, "min", 0.3], "forces": [0.7]}})"));
+  EXPECT_NE(other.find("study.forces = [0.5]"), std::string::npos) << other;
+}
+
 }  // namespace
 }  // namespace qs::study

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # A study killed mid-way and resumed ends exactly as an uninterrupted one: same runs.csv, same
-# time series, no run lost or counted twice. With a third argument (an MPI build of quicksand),
+# time series, no run lost or counted twice; and so does one grown by a density. With a third argument (an MPI build of quicksand),
 # the same study under `mpirun -np 2` gives the same results too, and so does one whose rank 1 is
 # killed (SIGKILL) after its first run and which is then resumed under mpirun.
 # usage: study_resume_test.sh QUICKSAND STUDY.toml [MPI_QUICKSAND]
@@ -46,6 +46,19 @@ if [ "$status" -ne 2 ]; then echo "FAIL: changed inputs: expected exit 2, got $s
 grep -q "penetration.max_time = 40.0 (inputs.json), this study has 20.0" "$work/changed.log" || {
   echo "FAIL: the refusal did not name the key"; cat "$work/changed.log"; exit 1; }
 cmp "$work/whole/runs.csv" "$work/killed/runs.csv"
+
+# A study grown by a density at the end of its list keeps its runs and ends as the longer study
+# run from the start: the same runs.csv and time series.
+"$qs" study "$study" --out "$work/grown" --jobs 2 -q --set 'study.densities=["max"]'
+cp "$work/grown/runs/max/seed_5_x0/F3.0000/series.csv" "$work/max_series.csv"
+"$qs" study "$study" --out "$work/grown" --jobs 2 2>"$work/grown.log"
+grep -q "resumed: 2 of 4 runs were already complete" "$work/grown.log" || {
+  echo "FAIL: the grown study did not keep its runs"; cat "$work/grown.log"; exit 1; }
+cmp "$work/max_series.csv" "$work/grown/runs/max/seed_5_x0/F3.0000/series.csv"
+cmp "$work/whole/runs.csv" "$work/grown/runs.csv"
+for f in $(cd "$work/whole" && find runs -name series.csv | sort); do
+  cmp "$work/whole/$f" "$work/grown/$f"
+done
 
 if [ -n "$mpi_qs" ]; then
   export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
