@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <numbers>
+#include <span>
 
 namespace qs::prep {
 namespace {
@@ -22,20 +23,23 @@ double mean_grain_weight(const World& world) {
   return m.disc_count() > 0 ? w / static_cast<double>(m.disc_count()) : 0.0;
 }
 
-double mean_diameter(const World& world) {
+// The project's volume fraction of these discs: bins 2 <d> wide, margin 5 <d>, <d> their mean
+// diameter.
+VolumeFraction measure_project_fraction(std::span<const Vec2> position,
+                                        std::span<const double> radius, double width) {
   double d = 0.0;
-  for (double r : world.model().radius)
+  for (double r : radius)
     d += 2.0 * r;
-  return world.model().disc_count() > 0 ? d / static_cast<double>(world.model().disc_count()) : 1.0;
+  d = radius.empty() ? 1.0 : d / static_cast<double>(radius.size());
+  return measure_volume_fraction(position, radius, width, 2.0 * d, 5.0 * d);
 }
 
 }  // namespace
 
 VolumeFraction measure_volume_fraction(const World& world) {
-  const double d = mean_diameter(world);
   const WorldDef& def = world.model().def;
-  return measure_volume_fraction(world.state().position, world.model().radius,
-                                 def.x_max - def.x_min, 2.0 * d, 5.0 * d);
+  return measure_project_fraction(world.state().position, world.model().radius,
+                                  def.x_max - def.x_min);
 }
 
 World make_deposit_world(const PrepareParams& p, const std::vector<DiscDef>& discs) {
@@ -111,15 +115,12 @@ int remove_loose_ends_from(World& world, Removal removal, double target, std::ui
   auto measure_left = [&] {
     std::vector<Vec2> p;
     std::vector<double> r;
-    double d = 0.0;
     for (std::size_t i = 0; i < pos.size(); ++i) {
       if (gone[i]) continue;
       p.push_back(pos[i]);
       r.push_back(rad[i]);
-      d += 2.0 * rad[i];
     }
-    d = r.empty() ? 1.0 : d / static_cast<double>(r.size());
-    return measure_volume_fraction(p, r, width, 2.0 * d, 5.0 * d);
+    return measure_project_fraction(p, r, width);
   };
   std::function<bool(int)> keep_going;
   if (removal == Removal::to_target) {
