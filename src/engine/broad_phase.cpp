@@ -1,6 +1,8 @@
 // Cell-list broad phase. Discs are binned into square-ish cells at least as wide as the largest
 // interaction distance (2 r_max + cutoff), so every candidate of a disc lies in the 3 x 3 block
-// of cells around its own. Output is sorted by (a, b), which the contact memory merge relies on.
+// of cells around its own. A few discs far larger than the rest (an intruder) are left out of the
+// grid and searched for over their own reach, so they do not widen every cell. Output is sorted
+// by (a, b), which the contact memory merge relies on.
 #include "broad_phase.h"
 
 #include <algorithm>
@@ -55,9 +57,30 @@ void find_candidates(const Model& model, std::span<const Vec2> position, double 
     x_lo = y_lo = 0.0;
     x_hi = y_hi = 1.0;
   }
-  // The cell edge h must cover the largest interaction distance. Grow it if a sparse, extended
-  // configuration would need more than ~4 cells per disc.
-  double h = std::max(2.0 * r_max + std::max(cutoff, 0.0), 1e-300);
+  // A few discs more than twice the radius of all others (an intruder among grains) stay out of
+  // the grid, which is then sized by the others: each is tested against the discs of the cells
+  // within its own reach, and every disc against them.
+  std::vector<std::uint32_t>& big = cells.big;
+  big.clear();
+  double r_cell = r_max;
+  {
+    double r_rest = 0.0;
+    for (std::uint32_t i = 0; i < count; ++i) {
+      if (model.radius[i] > 0.5 * r_max) {
+        if (big.size() <= max_big_discs) big.push_back(i);
+      } else {
+        r_rest = std::max(r_rest, model.radius[i]);
+      }
+    }
+    if (big.size() <= max_big_discs && big.size() < count) {
+      r_cell = r_rest;
+    } else {
+      big.clear();
+    }
+  }
+  // The cell edge h must cover the largest interaction distance of two binned discs. Grow it if
+  // a sparse, extended configuration would need more than ~4 cells per disc.
+  double h = std::max(2.0 * r_cell + std::max(cutoff, 0.0), 1e-300);
   std::uint32_t nx = 1, ny = 1;
   double hx = h;
   for (;;) {
@@ -73,62 +96,80 @@ void find_candidates(const Model& model, std::span<const Vec2> position, double 
     h *= 1.5;
   }
   const std::uint32_t cell_count = nx * ny;
+  auto cell_of_position = [&](Vec2 p) {
+    double x = p.x;
+    if (width > 0.0) x = x_lo + (x - x_lo) - width * std::floor((x - x_lo) / width);
+    return cell_coordinate(p.y, y_lo, h, ny) * nx + cell_coordinate(x, x_lo, hx, nx);
+  };
 
+  constexpr std::uint32_t not_binned = ~std::uint32_t{0};
   cells.cell_start.assign(cell_count + 1, 0);
   cells.cell_of.resize(count);
-  cells.body_of.resize(count);
+  cells.body_of.resize(count - big.size());
+  for (std::uint32_t i = 0; i < count; ++i)
+    cells.cell_of[i] = cell_of_position(position[i]);
+  for (std::uint32_t i : big)
+    cells.cell_of[i] = not_binned;
   for (std::uint32_t i = 0; i < count; ++i) {
-    double x = position[i].x;
-    if (width > 0.0) x = x_lo + (x - x_lo) - width * std::floor((x - x_lo) / width);
-    const std::uint32_t c =
-        cell_coordinate(position[i].y, y_lo, h, ny) * nx + cell_coordinate(x, x_lo, hx, nx);
-    cells.cell_of[i] = c;
-    ++cells.cell_start[c + 1];
+    if (cells.cell_of[i] != not_binned) ++cells.cell_start[cells.cell_of[i] + 1];
   }
   for (std::uint32_t c = 0; c < cell_count; ++c)
     cells.cell_start[c + 1] += cells.cell_start[c];
   {
     std::vector<std::uint32_t>& fill = cells.scratch;
     fill.assign(cells.cell_start.begin(), cells.cell_start.end() - 1);
-    for (std::uint32_t i = 0; i < count; ++i)
-      cells.body_of[fill[cells.cell_of[i]]++] = i;
+    for (std::uint32_t i = 0; i < count; ++i) {
+      if (cells.cell_of[i] != not_binned) cells.body_of[fill[cells.cell_of[i]]++] = i;
+    }
   }
 
   std::vector<std::uint32_t>& near = cells.scratch;
+  std::vector<std::uint32_t>& columns = cells.columns;
   for (std::uint32_t a = 0; a < count; ++a) {
     near.clear();
-    const std::uint32_t ca = cells.cell_of[a];
+    const bool a_big = cells.cell_of[a] == not_binned;
+    const std::uint32_t ca = a_big ? cell_of_position(position[a]) : cells.cell_of[a];
     const std::uint32_t cx = ca % nx, cy = ca / nx;
-    // Neighbour columns, each once even when the periodic grid is narrower than three cells.
-    std::uint32_t columns[3];
-    int column_count = 0;
-    for (int dx = -1; dx <= 1; ++dx) {
+    // How many cells the search reaches each way: one for two binned discs (h covers them), more
+    // for a disc out of the grid.
+    std::int64_t kx = 1, ky = 1;
+    if (a_big) {
+      const double reach = model.radius[a] + r_cell + std::max(cutoff, 0.0);
+      kx = static_cast<std::int64_t>(std::min(std::ceil(reach / hx), static_cast<double>(nx)));
+      ky = static_cast<std::int64_t>(std::min(std::ceil(reach / h), static_cast<double>(ny)));
+    }
+    // Neighbour columns, each once even when the periodic grid is narrower than the search.
+    columns.clear();
+    for (std::int64_t dx = -kx; dx <= kx; ++dx) {
       std::int64_t c = static_cast<std::int64_t>(cx) + dx;
       if (width > 0.0) {
-        c = (c + nx) % nx;
+        c = ((c % nx) + nx) % nx;
       } else if (c < 0 || c >= nx) {
         continue;
       }
       const auto col = static_cast<std::uint32_t>(c);
-      if (std::find(columns, columns + column_count, col) == columns + column_count) {
-        columns[column_count++] = col;
-      }
+      if (std::find(columns.begin(), columns.end(), col) == columns.end()) columns.push_back(col);
     }
-    const std::uint32_t row_lo = cy > 0 ? cy - 1 : 0;
-    const std::uint32_t row_hi = std::min(cy + 1, ny - 1);
+    const auto row_lo = static_cast<std::uint32_t>(std::max<std::int64_t>(cy - ky, 0));
+    const auto row_hi = static_cast<std::uint32_t>(std::min<std::int64_t>(cy + ky, ny - 1));
+    auto test = [&](std::uint32_t b) {
+      Vec2 n;
+      if (detail::disc_gap(position[a], model.radius[a], position[b], model.radius[b], width, &n) <
+          cutoff) {
+        near.push_back(b);
+      }
+    };
     for (std::uint32_t row = row_lo; row <= row_hi; ++row) {
-      for (int k = 0; k < column_count; ++k) {
-        const std::uint32_t c = row * nx + columns[k];
+      for (std::uint32_t col : columns) {
+        const std::uint32_t c = row * nx + col;
         for (std::uint32_t s = cells.cell_start[c]; s < cells.cell_start[c + 1]; ++s) {
           const std::uint32_t b = cells.body_of[s];
-          if (b <= a) continue;
-          Vec2 n;
-          if (detail::disc_gap(position[a], model.radius[a], position[b], model.radius[b], width,
-                               &n) < cutoff) {
-            near.push_back(b);
-          }
+          if (b > a) test(b);
         }
       }
+    }
+    for (std::uint32_t b : big) {
+      if (b > a) test(b);
     }
     std::sort(near.begin(), near.end());
     for (std::uint32_t b : near)

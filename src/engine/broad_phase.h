@@ -2,6 +2,7 @@
 // (qs::deepest_overlap asks it for the other layers).
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <span>
 #include <vector>
@@ -22,7 +23,13 @@ struct CellList {
   std::vector<std::uint32_t> body_of;     // discs sorted by cell
   std::vector<std::uint32_t> cell_of;     // cell of each disc
   std::vector<std::uint32_t> scratch;     // one disc's neighbours, sorted before output
+  std::vector<std::uint32_t> big;         // discs left out of the grid (ascending)
+  std::vector<std::uint32_t> columns;     // one disc's neighbour columns
 };
+
+// At most this many discs are left out of the grid, each more than half the largest radius while
+// every other disc is at most half of it; with more, every disc is binned by the largest radius.
+inline constexpr std::size_t max_big_discs = 16;
 
 // Appends to `out`, in ascending (a, b) order with walls after discs for each a, every pair whose
 // gap is below `cutoff` (length). Periodic x uses the minimum image.

@@ -68,6 +68,37 @@ TEST(BroadPhase, MatchesBruteForceWithPeriodicX) {
   }
 }
 
+// A few discs far larger than the grains (intruders) stay out of the grid and are searched over
+// their own reach: the same pairs, in the box, across a periodic seam, with a reach wider than a
+// narrow periodic box, and with more large discs than are left out (all binned, as before).
+TEST(BroadPhase, MatchesBruteForceWithLargeDiscsAmongGrains) {
+  for (const double width : {0.0, 6.0, 24.0}) {
+    for (const int large : {1, 3, 40}) {
+      WorldDef def;
+      def.periodic_x = width > 0.0;
+      def.x_min = 0.0;
+      def.x_max = width > 0.0 ? width : 1.0;
+      World world(def);
+      world.add_wall(test::floor_at(0.0));
+      Rng rng(static_cast<std::uint64_t>(large) + 5);
+      const double span = width > 0.0 ? width : 24.0;
+      for (int i = 0; i < 500; ++i) {
+        DiscDef d;
+        d.radius = rng.uniform(0.4, 0.6);
+        d.position = {rng.uniform(0.0, span), rng.uniform(0.0, 20.0)};
+        if (i % (500 / large) == 7) {
+          d.radius = rng.uniform(2.0, 3.5);
+          // On the seam of the periodic box for the first, anywhere for the others.
+          if (i == 7) d.position.x = width > 0.0 ? width - 0.3 : span;
+        }
+        world.add_disc(d);
+      }
+      for (double cutoff : {0.0, 0.05, 0.7})
+        expect_same_as_brute_force(world, cutoff);
+    }
+  }
+}
+
 TEST(BroadPhase, SparseFarAwayDiscStillFound) {
   WorldDef def;
   World world(def);
