@@ -9,6 +9,7 @@
 #include "io/toml_reader.h"
 #include "prepare_spec.h"
 #include "text/json.h"
+#include "text/numbers.h"
 
 namespace quicksand {
 
@@ -39,6 +40,21 @@ std::vector<double> read_number_list(TableReader& r, const char* key, const Rang
     used.push_back(v);
   r.record(key, std::move(used));
   return out;
+}
+
+// Each force names its run's folder and files by its first four decimals (force_label), so two
+// forces that share them would write one folder.
+void require_distinct_labels(TableReader& r, const char* key, const std::vector<double>& forces) {
+  for (std::size_t i = 0; i < forces.size(); ++i) {
+    for (std::size_t j = 0; j < i; ++j) {
+      if (qs::study::force_label(forces[i]) == qs::study::force_label(forces[j])) {
+        r.fail(key, "expected forces that differ in their first four decimals, got " +
+                        qs::text::format_number(forces[j]) + " and " +
+                        qs::text::format_number(forces[i]) + " (both " +
+                        qs::study::force_label(forces[i]) + ")");
+      }
+    }
+  }
 }
 
 std::vector<qs::study::DensitySpec> read_densities(TableReader& r) {
@@ -97,6 +113,7 @@ qs::study::StudySpec parse_study_spec(const std::string& text, const std::filesy
   spec.densities = read_densities(grid);
   spec.forces = read_number_list(grid, "forces", Range::positive(),
                                  {0.2, 0.3, 0.4, 0.5, 0.6, 0.8, 1.0, 1.5, 2.0, 3.0});
+  require_distinct_labels(grid, "forces", spec.forces);
   spec.intruder_x = read_number_list(grid, "intruder_x", {0.0, 1.0, false, true}, {0.5});
   grid.finish();
 
@@ -120,6 +137,7 @@ qs::study::StudySpec parse_study_spec(const std::string& text, const std::filesy
   TableReader drag = top.table("drag");
   x.drag = drag.boolean("enabled", x.drag);
   x.drag_forces = read_number_list(drag, "forces", Range::positive(), x.drag_forces);
+  require_distinct_labels(drag, "forces", x.drag_forces);
   x.drag_grain_radius = drag.number("grain_radius", x.drag_grain_radius, Range::positive());
   drag.finish();
   top.finish();

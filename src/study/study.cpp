@@ -22,13 +22,13 @@
 namespace qs::study {
 namespace fs = std::filesystem;
 
-namespace {
-
 std::string force_label(double f) {
   char buffer[32];
   std::snprintf(buffer, sizeof buffer, "F%.4f", f);
   return buffer;
 }
+
+namespace {
 
 void write_world(const fs::path& file, const World& world, const StudySpec& spec) {
   io::Checkpoint c;
@@ -618,9 +618,9 @@ void claim_study_inputs(const fs::path& out, const StudySpec& spec) {
       const std::string before = a == was.end() ? "(absent)" : a->second;
       const std::string after = b == now.end() ? "(absent)" : b->second;
       if (before == after) continue;
-      if (k == "study.densities" && a != was.end() && b != now.end() &&
-          extends_list(made["study"]["densities"], inputs["study"]["densities"])) {
-        continue;  // densities appended: the same tasks and more
+      if ((k == "study.densities" || k == "study.forces") && a != was.end() && b != now.end() &&
+          extends_list(made["study"][k.substr(6)], inputs["study"][k.substr(6)])) {
+        continue;  // densities or forces appended: the same tasks and more
       }
       throw io::InputError(out.string() + ": its tasks were made with " + k + " = " + before +
                            " (" + inputs_file + "), this study has " + after +

@@ -106,6 +106,18 @@ TEST(Study, ErrorsInTheStudyFile) {
                   "study.densities: lists 'max' twice");
   expect_rejected(dir, study("force.toml", "[study]\nforces = [0.5, -1]\n"),
                   "study.forces: expected every entry to be a finite number > 0");
+  // Each force names its run folder by four decimals: two that share them are refused, two that
+  // differ in the fourth are not (the next error is the later key's).
+  expect_rejected(dir, study("same.toml", "[study]\nforces = [0.5, 0.50004]\n"),
+                  "study.forces: expected forces that differ in their first four decimals, got "
+                  "0.5 and 0.50004 (both F0.5000)");
+  expect_rejected(dir,
+                  study("fourth.toml",
+                        "[study]\nforces = [0.5, 0.5001]\n[penetration]\n"
+                        "max_time = 0\n"),
+                  "penetration.max_time: expected a finite number > 0, got 0");
+  expect_rejected(dir, study("drag.toml", "[drag]\nforces = [1, 1.00001]\n"),
+                  "drag.forces: expected forces that differ in their first four decimals");
   expect_rejected(
       dir, study("density.toml", "[study]\ndensities = [\"dense\"]\n"),
       "study.densities: expected \"max\", \"min\" or a number in (0, 1), got \"dense\"");

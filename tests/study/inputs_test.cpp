@@ -83,5 +83,24 @@ TEST(StudyInputs, DensitiesAppendedAreTakenInsertedOrDroppedRefused) {
   EXPECT_NE(other.find("study.forces = [0.5]"), std::string::npos) << other;
 }
 
+TEST(StudyInputs, ForcesAppendedAreTakenInsertedOrDroppedRefused) {
+  const fs::path out = fresh_dir("forces");
+  auto with = [](const std::string& forces) {
+    return with_inputs(R"({"study": {"densities": ["max"], "forces": )" + forces + "}}");
+  };
+  EXPECT_EQ(error_of(out, with("[0.5, 1.0]")), "");
+  EXPECT_EQ(error_of(out, with("[0.5, 1.0, 0.7]")), "");  // appended: the same runs and more
+  const std::string inserted = error_of(out, with("[0.5, 0.6, 1.0, 0.7]"));
+  EXPECT_NE(inserted.find("study.forces = [0.5,1.0,0.7] (inputs.json)"), std::string::npos)
+      << inserted;
+  const std::string dropped = error_of(out, with("[0.5, 1.0]"));
+  EXPECT_NE(dropped.find("study.forces = [0.5,1.0,0.7] (inputs.json)"), std::string::npos)
+      << dropped;
+  // Densities and forces appended together.
+  EXPECT_EQ(error_of(out, with_inputs(R"({"study": {"densities": ["max", "min"],
+                                           "forces": [0.5, 1.0, 0.7, 2.0]}})")),
+            "");
+}
+
 }  // namespace
 }  // namespace qs::study

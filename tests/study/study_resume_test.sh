@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # A study killed mid-way and resumed ends exactly as an uninterrupted one: same runs.csv, same
-# time series, no run lost or counted twice; and so does one grown by a density. With a third argument (an MPI build of quicksand),
+# time series, no run lost or counted twice; and so does one grown by a density or a force. With a third argument (an MPI build of quicksand),
 # the same study under `mpirun -np 2` gives the same results too, and so does one whose rank 1 is
 # killed (SIGKILL) after its first run and which is then resumed under mpirun.
 # usage: study_resume_test.sh QUICKSAND STUDY.toml [MPI_QUICKSAND]
@@ -58,6 +58,18 @@ cmp "$work/max_series.csv" "$work/grown/runs/max/seed_5_x0/F3.0000/series.csv"
 cmp "$work/whole/runs.csv" "$work/grown/runs.csv"
 for f in $(cd "$work/whole" && find runs -name series.csv | sort); do
   cmp "$work/whole/$f" "$work/grown/$f"
+done
+
+# And so does one grown by a force at the end of study.forces.
+"$qs" study "$study" --out "$work/grown_f" --jobs 2 -q --set 'study.forces=[0.3]'
+cp "$work/grown_f/runs/min/seed_5_x0/F0.3000/series.csv" "$work/min_series.csv"
+"$qs" study "$study" --out "$work/grown_f" --jobs 2 2>"$work/grown_f.log"
+grep -q "resumed: 2 of 4 runs were already complete" "$work/grown_f.log" || {
+  echo "FAIL: the study grown by a force did not keep its runs"; cat "$work/grown_f.log"; exit 1; }
+cmp "$work/min_series.csv" "$work/grown_f/runs/min/seed_5_x0/F0.3000/series.csv"
+cmp "$work/whole/runs.csv" "$work/grown_f/runs.csv"
+for f in $(cd "$work/whole" && find runs -name series.csv | sort); do
+  cmp "$work/whole/$f" "$work/grown_f/$f"
 done
 
 if [ -n "$mpi_qs" ]; then

@@ -111,6 +111,10 @@ void claim_study_inputs(const std::filesystem::path& out, const StudySpec& spec)
 StudyOutcome run_study(const StudySpec& spec, const std::filesystem::path& out,
                        const StudyOptions& options);
 
+// The name a force F_d/F_c gives its run folder and files: "F" and four decimals. Two forces of a
+// list must not share it (the spec parser refuses them).
+std::string force_label(double force_over_cohesion);
+
 // The folders of the grid, for tools and tests.
 std::filesystem::path sample_folder(const std::filesystem::path& out, std::uint64_t seed);
 std::filesystem::path density_folder(const std::filesystem::path& out, std::uint64_t seed,
