@@ -57,9 +57,9 @@ void find_candidates(const Model& model, std::span<const Vec2> position, double 
     x_lo = y_lo = 0.0;
     x_hi = y_hi = 1.0;
   }
-  // A few discs more than twice the radius of all others (an intruder among grains) stay out of
-  // the grid, which is then sized by the others: each is tested against the discs of the cells
-  // within its own reach, and every disc against them.
+  // A few discs larger than half the largest radius, where every other disc is at most half of it
+  // (an intruder among grains), stay out of the grid, which is then sized by the others: each is
+  // tested against the discs of the cells within its own reach, and every disc against them.
   std::vector<std::uint32_t>& big = cells.big;
   big.clear();
   double r_cell = r_max;
@@ -138,17 +138,20 @@ void find_candidates(const Model& model, std::span<const Vec2> position, double 
       kx = static_cast<std::int64_t>(std::min(std::ceil(reach / hx), static_cast<double>(nx)));
       ky = static_cast<std::int64_t>(std::min(std::ceil(reach / h), static_cast<double>(ny)));
     }
-    // Neighbour columns, each once even when the periodic grid is narrower than the search.
+    // Neighbour columns, each once: all of them when a periodic grid is narrower than the search.
     columns.clear();
-    for (std::int64_t dx = -kx; dx <= kx; ++dx) {
-      std::int64_t c = static_cast<std::int64_t>(cx) + dx;
-      if (width > 0.0) {
-        c = ((c % nx) + nx) % nx;
-      } else if (c < 0 || c >= nx) {
-        continue;
+    const auto x_cells = static_cast<std::int64_t>(nx);
+    if (width > 0.0 && 2 * kx + 1 >= x_cells) {
+      for (std::uint32_t col = 0; col < nx; ++col)
+        columns.push_back(col);
+    } else {
+      for (std::int64_t c = static_cast<std::int64_t>(cx) - kx; c <= cx + kx; ++c) {
+        if (width > 0.0) {
+          columns.push_back(static_cast<std::uint32_t>((c + x_cells) % x_cells));
+        } else if (c >= 0 && c < x_cells) {
+          columns.push_back(static_cast<std::uint32_t>(c));
+        }
       }
-      const auto col = static_cast<std::uint32_t>(c);
-      if (std::find(columns.begin(), columns.end(), col) == columns.end()) columns.push_back(col);
     }
     const auto row_lo = static_cast<std::uint32_t>(std::max<std::int64_t>(cy - ky, 0));
     const auto row_hi = static_cast<std::uint32_t>(std::min<std::int64_t>(cy + ky, ny - 1));
