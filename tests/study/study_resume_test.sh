@@ -47,30 +47,24 @@ grep -q "penetration.max_time = 40.0 (inputs.json), this study has 20.0" "$work/
   echo "FAIL: the refusal did not name the key"; cat "$work/changed.log"; exit 1; }
 cmp "$work/whole/runs.csv" "$work/killed/runs.csv"
 
-# A study grown by a density at the end of its list keeps its runs and ends as the longer study
-# run from the start: the same runs.csv and time series.
-"$qs" study "$study" --out "$work/grown" --jobs 2 -q --set 'study.densities=["max"]'
-cp "$work/grown/runs/max/seed_5_x0/F3.0000/series.csv" "$work/max_series.csv"
-"$qs" study "$study" --out "$work/grown" --jobs 2 2>"$work/grown.log"
-grep -q "resumed: 2 of 4 runs were already complete" "$work/grown.log" || {
-  echo "FAIL: the grown study did not keep its runs"; cat "$work/grown.log"; exit 1; }
-cmp "$work/max_series.csv" "$work/grown/runs/max/seed_5_x0/F3.0000/series.csv"
-cmp "$work/whole/runs.csv" "$work/grown/runs.csv"
-for f in $(cd "$work/whole" && find runs -name series.csv | sort); do
-  cmp "$work/whole/$f" "$work/grown/$f"
-done
-
-# And so does one grown by a force at the end of study.forces.
-"$qs" study "$study" --out "$work/grown_f" --jobs 2 -q --set 'study.forces=[0.3]'
-cp "$work/grown_f/runs/min/seed_5_x0/F0.3000/series.csv" "$work/min_series.csv"
-"$qs" study "$study" --out "$work/grown_f" --jobs 2 2>"$work/grown_f.log"
-grep -q "resumed: 2 of 4 runs were already complete" "$work/grown_f.log" || {
-  echo "FAIL: the study grown by a force did not keep its runs"; cat "$work/grown_f.log"; exit 1; }
-cmp "$work/min_series.csv" "$work/grown_f/runs/min/seed_5_x0/F0.3000/series.csv"
-cmp "$work/whole/runs.csv" "$work/grown_f/runs.csv"
-for f in $(cd "$work/whole" && find runs -name series.csv | sort); do
-  cmp "$work/whole/$f" "$work/grown_f/$f"
-done
+# A study grown by a density at the end of its list, or by a force at the end of its list, keeps
+# its runs and ends as the longer study run from the start: the same runs.csv and time series.
+# usage: grown_equals_whole NAME SET KEPT (SET: the shorter list, KEPT: a run it made)
+grown_equals_whole() {
+  local out=$work/$1
+  "$qs" study "$study" --out "$out" --jobs 2 -q --set "$2"
+  cp "$out/$3/series.csv" "$work/$1_kept.csv"
+  "$qs" study "$study" --out "$out" --jobs 2 2>"$work/$1.log"
+  grep -q "resumed: 2 of 4 runs were already complete" "$work/$1.log" || {
+    echo "FAIL: the study grown from $2 did not keep its runs"; cat "$work/$1.log"; exit 1; }
+  cmp "$work/$1_kept.csv" "$out/$3/series.csv"
+  cmp "$work/whole/runs.csv" "$out/runs.csv"
+  for f in $(cd "$work/whole" && find runs -name series.csv | sort); do
+    cmp "$work/whole/$f" "$out/$f"
+  done
+}
+grown_equals_whole grown 'study.densities=["max"]' runs/max/seed_5_x0/F3.0000
+grown_equals_whole grown_f 'study.forces=[0.3]' runs/min/seed_5_x0/F0.3000
 
 if [ -n "$mpi_qs" ]; then
   export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
