@@ -104,14 +104,14 @@ void find_candidates(const Model& model, std::span<const Vec2> position, double 
 
   constexpr std::uint32_t not_binned = ~std::uint32_t{0};
   cells.cell_start.assign(cell_count + 1, 0);
-  cells.cell_of.resize(count);
+  cells.cell_of.assign(count, 0);
   cells.body_of.resize(count - big.size());
-  for (std::uint32_t i = 0; i < count; ++i)
-    cells.cell_of[i] = cell_of_position(position[i]);
   for (std::uint32_t i : big)
     cells.cell_of[i] = not_binned;
   for (std::uint32_t i = 0; i < count; ++i) {
-    if (cells.cell_of[i] != not_binned) ++cells.cell_start[cells.cell_of[i] + 1];
+    if (cells.cell_of[i] == not_binned) continue;
+    cells.cell_of[i] = cell_of_position(position[i]);
+    ++cells.cell_start[cells.cell_of[i] + 1];
   }
   for (std::uint32_t c = 0; c < cell_count; ++c)
     cells.cell_start[c + 1] += cells.cell_start[c];

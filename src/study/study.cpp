@@ -597,6 +597,17 @@ bool extends_list(const text::Json& shorter, const text::Json& longer) {
   return true;
 }
 
+// Whether `key` is one of the lists a study may grow by at its end (the same tasks and more) and
+// `now` only appends to it. Both inputs hold the key.
+bool appended_list(const std::string& key, const text::Json& made, const text::Json& now) {
+  for (const char* list : {"densities", "forces"}) {
+    if (key == std::string("study.") + list) {
+      return extends_list(made["study"][list], now["study"][list]);
+    }
+  }
+  return false;
+}
+
 }  // namespace
 
 void claim_study_inputs(const fs::path& out, const StudySpec& spec) {
@@ -618,10 +629,7 @@ void claim_study_inputs(const fs::path& out, const StudySpec& spec) {
       const std::string before = a == was.end() ? "(absent)" : a->second;
       const std::string after = b == now.end() ? "(absent)" : b->second;
       if (before == after) continue;
-      if ((k == "study.densities" || k == "study.forces") && a != was.end() && b != now.end() &&
-          extends_list(made["study"][k.substr(6)], inputs["study"][k.substr(6)])) {
-        continue;  // densities or forces appended: the same tasks and more
-      }
+      if (a != was.end() && b != now.end() && appended_list(k, made, inputs)) continue;
       throw io::InputError(out.string() + ": its tasks were made with " + k + " = " + before +
                            " (" + inputs_file + "), this study has " + after +
                            "; use another --out, or remove the folder to start again");

@@ -98,11 +98,11 @@ std::vector<std::string> densities_left_out(const StudySpec& spec,
 inline constexpr const char* inputs_file = "inputs.json";
 
 // Before a study starts in `out` (on rank 0): compares the spec's resolved inputs, less
-// `study.seeds` (a study may grow or shrink by seeds) and densities appended to `study.densities`
-// (a study may grow by densities at the end of its list), with `out`/inputs.json and then writes
-// them there. Throws io::InputError naming the first key whose value differs, so that no folder
-// mixes tasks made from two sets of inputs; a folder without the file (new, or older than it) is
-// taken as it is. Throws std::runtime_error when the file cannot be read or written.
+// `study.seeds` (a study may grow or shrink by seeds) and entries appended to `study.densities`
+// or `study.forces` (a study may grow at the end of those lists), with `out`/inputs.json and then
+// writes them there. Throws io::InputError naming the first key whose value differs, so that no
+// folder mixes tasks made from two sets of inputs; a folder without the file (new, or older than
+// it) is taken as it is. Throws std::runtime_error when the file cannot be read or written.
 void claim_study_inputs(const std::filesystem::path& out, const StudySpec& spec);
 
 // Runs (or resumes) the study into `out`, then, on rank 0, gathers runs.csv and samples.csv (and
