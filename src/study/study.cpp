@@ -369,6 +369,17 @@ bool sample_task_intact(const StudySpec& spec, std::uint64_t seed, const fs::pat
   }
 }
 
+// Whether a seed's sample of `density` stands for it (reaches_density), from the densities.row of
+// its complete sample task.
+bool seed_reaches(const fs::path& out, std::uint64_t seed, const DensitySpec& density) {
+  const fs::path rows = sample_folder(out, seed) / "densities.row";
+  for (const DensityReached& r :
+       parse_densities(densities_csv_header() + text::read_file(rows), rows.string())) {
+    if (r.label == density.label) return reaches_density(density, r.volume_fraction);
+  }
+  throw std::runtime_error(rows.string() + ": no row for density " + density.label);
+}
+
 bool run_task_intact(const fs::path& folder) {
   try {
     return count_rows(folder / "run.row", analysis::runs_csv_header(), true) == 1;
@@ -439,76 +450,27 @@ StudyOutcome run_study(const StudySpec& spec, const fs::path& out, const StudyOp
   sweep.kill_rank = options.kill_rank;
   const std::uint64_t first = spec.prepare.deposition.seed;
 
-  std::vector<Task> samples;
+  // One list: the samples, then the extras, then the runs, each extra and run after its seed's
+  // sample. A worker takes the first task whose sample is ready, so a seed's runs start as soon
+  // as its sample is done, and the extras, the longest tasks, start first.
+  std::vector<Task> tasks;
   for (int k = 0; k < spec.seeds; ++k) {
     const std::uint64_t seed = first + static_cast<std::uint64_t>(k);
-    samples.push_back({"seed_" + std::to_string(seed), sample_folder(out, seed),
-                       [&spec, seed, &out](const fs::path& folder) {
-                         prepare_seed_task(spec, seed, out, folder);
-                       },
-                       [&spec, seed, &out](const fs::path& folder) {
-                         return sample_task_intact(spec, seed, out, folder);
-                       }});
+    Task t;
+    t.id = "seed_" + std::to_string(seed);
+    t.folder = sample_folder(out, seed);
+    t.run = [&spec, seed, &out](const fs::path& folder) {
+      prepare_seed_task(spec, seed, out, folder);
+    };
+    t.intact = [&spec, seed, &out](const fs::path& folder) {
+      return sample_task_intact(spec, seed, out, folder);
+    };
+    t.phase = "samples";
+    tasks.push_back(std::move(t));
   }
-  if (options.progress) {
-    sweep.progress = [&](const SweepProgress& p) { options.progress("samples", p); };
-  }
-  SweepOutcome s = run_tasks(samples, sweep);
-  if (sweep.kill_after_tasks >= 0)
-    sweep.kill_after_tasks = std::max(0, sweep.kill_after_tasks - s.ran);
-  outcome.failures = s.failures;
-  outcome.samples = static_cast<int>(samples.size());
-  // A failed sample cannot feed its runs: stop every rank.
-  if (ranks) {
-    ranks->barrier();
-    if (ranks->any(!outcome.failures.empty())) return outcome;
-  } else if (!outcome.failures.empty()) {
-    return outcome;
-  }
+  const std::size_t samples = tasks.size();
 
-  // What each seed's samples reached: a density whose target a seed cannot reach gets no runs
-  // of that seed (reaches_density).
-  std::vector<DensityReached> reached;
-  for (const Task& t : samples) {
-    const fs::path rows = t.folder / "densities.row";
-    for (DensityReached& r :
-         parse_densities(densities_csv_header() + text::read_file(rows), rows.string()))
-      reached.push_back(std::move(r));
-  }
-  const LeftOut left = left_out(spec, reached);
-  outcome.unreached = left.notes;
-
-  std::vector<Task> runs;
-  for (const DensitySpec& d : spec.densities) {
-    bool viewed_seed = true;  // the first seed that reaches the density
-    for (int k = 0; k < spec.seeds; ++k) {
-      const std::uint64_t seed = first + static_cast<std::uint64_t>(k);
-      if (left.pairs.count({d.label, seed}) != 0) continue;
-      for (std::size_t xi = 0; xi < spec.intruder_x.size(); ++xi) {
-        for (std::size_t fi = 0; fi < spec.forces.size(); ++fi) {
-          const fs::path folder = run_folder(out, d, seed, xi, spec.forces[fi]);
-          const bool viewed = viewed_seed && is_viewed_run(spec, xi, fi);
-          runs.push_back({fs::relative(folder, out).string(), folder,
-                          [&spec, &out, &d, seed, xi, fi, viewed](const fs::path& f) {
-                            penetration_task(spec, out, d, seed, xi, fi, viewed, f);
-                          },
-                          run_task_intact});
-        }
-      }
-      viewed_seed = false;
-    }
-  }
-  if (options.progress) {
-    sweep.progress = [&](const SweepProgress& p) { options.progress("runs", p); };
-  }
-  const SweepOutcome r = run_tasks(runs, sweep);
-  if (sweep.kill_after_tasks >= 0)
-    sweep.kill_after_tasks = std::max(0, sweep.kill_after_tasks - r.ran);
-  outcome.runs = static_cast<int>(runs.size());
-  outcome.runs_found_complete = r.found_complete;
-  outcome.failures.insert(outcome.failures.end(), r.failures.begin(), r.failures.end());
-
-  // The extras: one task per (seed, experiment), after the runs.
+  // The extras: one task per (seed, experiment).
   struct Extra {
     const char* name;
     bool enabled;
@@ -517,7 +479,6 @@ StudyOutcome run_study(const StudySpec& spec, const fs::path& out, const StudyOp
   const Extra kinds[] = {{"pullout", spec.extras.pullout, pullout_task},
                          {"shear", spec.extras.shear, shear_task},
                          {"drag", spec.extras.drag, drag_task}};
-  std::vector<Task> extras;
   std::vector<const char*> extra_kind;
   const int extra_seeds = std::min(spec.extras.seeds, spec.seeds);
   for (const Extra& e : kinds) {
@@ -526,43 +487,110 @@ StudyOutcome run_study(const StudySpec& spec, const fs::path& out, const StudyOp
       const std::uint64_t seed = first + static_cast<std::uint64_t>(k);
       const fs::path folder = extras_folder(out, seed, e.name);
       const auto run = e.run;
-      extras.push_back({fs::relative(folder, out).string(),
-                        folder,
-                        [&spec, &out, seed, run](const fs::path& f) { run(spec, out, seed, f); },
-                        {}});
+      Task t;
+      t.id = fs::relative(folder, out).string();
+      t.folder = folder;
+      t.run = [&spec, &out, seed, run](const fs::path& f) { run(spec, out, seed, f); };
+      t.needs = {static_cast<std::size_t>(k)};
+      t.phase = "extras";
+      tasks.push_back(std::move(t));
       extra_kind.push_back(e.name);
     }
   }
-  if (!extras.empty()) {
-    if (options.progress) {
-      sweep.progress = [&](const SweepProgress& p) { options.progress("extras", p); };
+  const std::size_t first_run = tasks.size();
+
+  // The runs, in grid order. A density whose target a seed cannot reach gets no runs of that
+  // seed (reaches_density), which its sample tells; the viewed run is the first reaching seed's.
+  std::vector<std::pair<std::string, std::uint64_t>> run_pair;  // (density, seed) of each run
+  for (const DensitySpec& d : spec.densities) {
+    for (int k = 0; k < spec.seeds; ++k) {
+      const std::uint64_t seed = first + static_cast<std::uint64_t>(k);
+      for (std::size_t xi = 0; xi < spec.intruder_x.size(); ++xi) {
+        for (std::size_t fi = 0; fi < spec.forces.size(); ++fi) {
+          const fs::path folder = run_folder(out, d, seed, xi, spec.forces[fi]);
+          const bool may_view = is_viewed_run(spec, xi, fi);
+          Task t;
+          t.id = fs::relative(folder, out).string();
+          t.folder = folder;
+          t.run = [&spec, &out, &d, first, k, xi, fi, may_view](const fs::path& f) {
+            bool viewed = may_view;
+            for (int j = 0; viewed && j < k; ++j)
+              viewed = !seed_reaches(out, first + static_cast<std::uint64_t>(j), d);
+            penetration_task(spec, out, d, first + static_cast<std::uint64_t>(k), xi, fi, viewed,
+                             f);
+          };
+          t.intact = run_task_intact;
+          // The viewed run also needs the seeds before it, to know it is the first to reach.
+          for (int j = may_view ? 0 : k; j <= k; ++j)
+            t.needs.push_back(static_cast<std::size_t>(j));
+          t.wanted = [&out, &d, seed] { return seed_reaches(out, seed, d); };
+          t.phase = "runs";
+          tasks.push_back(std::move(t));
+          run_pair.emplace_back(d.label, seed);
+        }
+      }
     }
-    const SweepOutcome e = run_tasks(extras, sweep);
-    outcome.extras = static_cast<int>(extras.size());
-    outcome.failures.insert(outcome.failures.end(), e.failures.begin(), e.failures.end());
   }
+
+  if (options.progress) sweep.progress = options.progress;
+  outcome.samples = static_cast<int>(samples);
+  outcome.extras = static_cast<int>(first_run - samples);
+  if (ranks && ranks->size() > 1) {
+    // A run's sample may lie with another rank: every rank prepares its samples first, and a
+    // failed sample stops every rank.
+    const std::vector<Task> seeds(tasks.begin(), tasks.begin() + static_cast<long>(samples));
+    const SweepOutcome s = run_tasks(seeds, sweep);
+    if (sweep.kill_after_tasks >= 0)
+      sweep.kill_after_tasks = std::max(0, sweep.kill_after_tasks - s.ran);
+    ranks->barrier();
+    outcome.failures = s.failures;
+    if (ranks->any(!outcome.failures.empty())) return outcome;
+  }
+  const SweepOutcome r = run_tasks(tasks, sweep);
+  outcome.failures.insert(outcome.failures.end(), r.failures.begin(), r.failures.end());
+  for (std::size_t i = first_run; i < tasks.size(); ++i)
+    outcome.runs_found_complete += r.states[i] == TaskState::found_complete;
   if (ranks) ranks->barrier();
+  // A failed sample leaves its seed out of the tables: nothing is gathered until it is redone.
+  for (std::size_t i = 0; i < samples; ++i) {
+    if (r.states[i] == TaskState::failed) return outcome;
+  }
+
+  // What each seed's samples reached, for the notes and the count of runs.
+  std::vector<DensityReached> reached;
+  for (std::size_t i = 0; i < samples; ++i) {
+    const fs::path rows = tasks[i].folder / "densities.row";
+    for (DensityReached& dr :
+         parse_densities(densities_csv_header() + text::read_file(rows), rows.string()))
+      reached.push_back(std::move(dr));
+  }
+  const LeftOut left = left_out(spec, reached);
+  outcome.unreached = left.notes;
+  for (const auto& pair : run_pair)
+    outcome.runs += left.pairs.count(pair) == 0;
   if (sweep.rank != 0) return outcome;
 
   // Gather in grid order. Only complete tasks count: a failed run is missing, not half-counted.
   std::string runs_csv = analysis::runs_csv_header();
-  for (const Task& t : runs) {
-    if (task_complete(t.folder)) runs_csv += text::read_file(t.folder / "run.row");
+  for (std::size_t i = first_run; i < tasks.size(); ++i) {
+    if (left.pairs.count(run_pair[i - first_run]) == 0 && task_complete(tasks[i].folder))
+      runs_csv += text::read_file(tasks[i].folder / "run.row");
   }
   std::string samples_csv = analysis::samples_csv_header();
   std::string densities_csv = densities_csv_header();
-  for (const Task& t : samples) {
-    if (!task_complete(t.folder)) continue;
-    samples_csv += text::read_file(t.folder / "sample.row");
-    densities_csv += text::read_file(t.folder / "densities.row");
+  for (std::size_t i = 0; i < samples; ++i) {
+    if (!task_complete(tasks[i].folder)) continue;
+    samples_csv += text::read_file(tasks[i].folder / "sample.row");
+    densities_csv += text::read_file(tasks[i].folder / "densities.row");
   }
-  if (!extras.empty()) {
+  if (!extra_kind.empty()) {
     std::string pullout_csv = analysis::pullout_csv_header();
     std::string shear_csv = analysis::shear_csv_header();
     std::string drag_csv = analysis::drag_csv_header();
-    for (std::size_t k = 0; k < extras.size(); ++k) {
-      if (!task_complete(extras[k].folder)) continue;
-      const std::string rows = text::read_file(extras[k].folder / "extras.row");
+    for (std::size_t k = 0; k < extra_kind.size(); ++k) {
+      const fs::path& folder = tasks[samples + k].folder;
+      if (!task_complete(folder)) continue;
+      const std::string rows = text::read_file(folder / "extras.row");
       const std::string kind = extra_kind[k];
       (kind == "pullout" ? pullout_csv : kind == "shear" ? shear_csv : drag_csv) += rows;
     }

@@ -1,9 +1,13 @@
 #include "qs/study/sweep.h"
 
-#include <atomic>
+#include <algorithm>
 #include <chrono>
+#include <condition_variable>
 #include <csignal>
+#include <map>
 #include <mutex>
+#include <optional>
+#include <stdexcept>
 #include <thread>
 
 #include "text/files.h"
@@ -32,28 +36,128 @@ bool task_done(const Task& task) {
 }
 
 SweepOutcome run_tasks(const std::vector<Task>& tasks, const SweepOptions& options) {
+  for (std::size_t i = 0; i < tasks.size(); ++i) {
+    for (const std::size_t need : tasks[i].needs) {
+      if (need >= i) {
+        throw std::invalid_argument("task " + tasks[i].id + " needs a task that is not before it");
+      }
+    }
+  }
   SweepOutcome outcome;
-  std::vector<const Task*> todo;
-  int mine = 0;
+  outcome.states.assign(tasks.size(), TaskState::other_rank);
+  // The tasks of this rank left to do, in the list's order, and the phases' progress.
+  std::vector<std::size_t> pending;
+  std::map<std::string, SweepProgress> phases;
+  std::vector<std::string> phase_order;  // as they first appear
   for (std::size_t i = 0; i < tasks.size(); ++i) {
     if (static_cast<int>(i % static_cast<std::size_t>(options.ranks)) != options.rank) continue;
-    ++mine;
+    if (phases.count(tasks[i].phase) == 0) phase_order.push_back(tasks[i].phase);
+    SweepProgress& phase = phases[tasks[i].phase];
+    ++phase.total;
     if (task_done(tasks[i])) {
+      outcome.states[i] = TaskState::found_complete;
       ++outcome.found_complete;
+      ++phase.done;
     } else {
-      todo.push_back(&tasks[i]);
+      pending.push_back(i);
     }
   }
   std::mutex mutex;
-  std::atomic<std::size_t> next{0};
+  std::condition_variable changed;
+  int running = 0;
   const auto start = std::chrono::steady_clock::now();
-  SweepProgress progress;
-  progress.total = mine;
-  progress.done = outcome.found_complete;
-  if (options.progress) options.progress(progress);
+  // Under the lock from here on, but for the tasks' own work.
+  auto report = [&](const std::string& name) {
+    if (!options.progress) return;
+    SweepProgress p = phases[name];
+    const double elapsed =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    const std::size_t left = pending.size() + static_cast<std::size_t>(running);
+    // Wall time per completed task already reflects the parallel workers.
+    p.eta_seconds = outcome.ran > 0 ? elapsed / outcome.ran * static_cast<double>(left) : 0.0;
+    options.progress(name, p);
+  };
+  for (const std::string& name : phase_order)
+    report(name);
+  // A need of this rank's is met once it is complete; another rank's, if it was at the start.
+  std::vector<signed char> elsewhere_complete(tasks.size(), -1);
+  auto need_state = [&](std::size_t need) {  // 1: met, 0: not yet, -1: never
+    switch (outcome.states[need]) {
+      case TaskState::found_complete:
+      case TaskState::ran:
+        return 1;
+      case TaskState::failed:
+      case TaskState::dropped:
+        return -1;
+      case TaskState::other_rank:
+        break;
+    }
+    if (static_cast<int>(need % static_cast<std::size_t>(options.ranks)) == options.rank) return 0;
+    if (elsewhere_complete[need] < 0) elsewhere_complete[need] = task_complete(tasks[need].folder);
+    return elsewhere_complete[need] ? 1 : -1;
+  };
+  // A task ends: complete, or failed with `failure`. Either way its phase counts it done.
+  auto finish = [&](std::size_t i, const std::string& failure) {
+    outcome.states[i] = failure.empty() ? TaskState::ran : TaskState::failed;
+    if (!failure.empty()) outcome.failures.push_back(failure);
+    ++phases[tasks[i].phase].done;
+    report(tasks[i].phase);
+    changed.notify_all();
+  };
+  auto drop = [&](std::size_t i) {
+    outcome.states[i] = TaskState::dropped;
+    --phases[tasks[i].phase].total;
+    report(tasks[i].phase);
+  };
+  // The first pending task whose needs are met and that is wanted, taken off the list; tasks that
+  // can never start, or are not wanted, are dropped on the way. None: every pending task waits.
+  auto take_ready = [&]() -> std::optional<std::size_t> {
+    for (auto it = pending.begin(); it != pending.end();) {
+      const Task& task = tasks[*it];
+      int met = 1;
+      for (const std::size_t need : task.needs)
+        met = std::min(met, need_state(need));
+      if (met == 0) {
+        ++it;
+        continue;
+      }
+      const std::size_t i = *it;
+      it = pending.erase(it);
+      bool wanted = met > 0;
+      if (wanted && task.wanted) {
+        try {
+          wanted = task.wanted();
+        } catch (const std::exception& e) {
+          finish(i, task.id + ": " + e.what());
+          continue;
+        }
+      }
+      if (!wanted) {
+        // A need that failed here has said so; one that another rank left undone has not.
+        for (const std::size_t need : task.needs) {
+          if (outcome.states[need] == TaskState::other_rank && need_state(need) < 0)
+            outcome.failures.push_back(task.id + ": needs " + tasks[need].id +
+                                       ", which another rank did not complete");
+        }
+        drop(i);
+        continue;
+      }
+      return i;
+    }
+    return std::nullopt;
+  };
   auto worker = [&] {
-    for (std::size_t k = next++; k < todo.size(); k = next++) {
-      const Task& task = *todo[k];
+    std::unique_lock<std::mutex> lock(mutex);
+    for (;;) {
+      const std::optional<std::size_t> next = take_ready();
+      if (!next) {
+        if (pending.empty()) break;
+        changed.wait(lock);  // a running task's end may make one ready
+        continue;
+      }
+      const Task& task = tasks[*next];
+      ++running;
+      lock.unlock();
       std::string failure;
       try {
         std::error_code ec;
@@ -64,23 +168,17 @@ SweepOutcome run_tasks(const std::vector<Task>& tasks, const SweepOptions& optio
       } catch (const std::exception& e) {
         failure = task.id + ": " + e.what();
       }
-      const std::lock_guard<std::mutex> lock(mutex);
+      lock.lock();
+      --running;
       ++outcome.ran;
-      if (!failure.empty()) outcome.failures.push_back(failure);
-      ++progress.done;
-      const double elapsed =
-          std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-      const int remaining = progress.total - progress.done;
-      // Wall time per completed task already reflects the parallel workers.
-      progress.eta_seconds = elapsed / outcome.ran * remaining;
-      if (options.progress) options.progress(progress);
+      finish(*next, failure);
       if (options.kill_after_tasks > 0 && outcome.ran >= options.kill_after_tasks &&
           (options.kill_rank < 0 || options.kill_rank == options.rank)) {
         std::raise(SIGKILL);  // a hard kill, as an out-of-memory killer or a lost node would
       }
     }
   };
-  const int jobs = std::max(1, std::min<int>(options.jobs, static_cast<int>(todo.size())));
+  const int jobs = std::max(1, std::min<int>(options.jobs, static_cast<int>(pending.size())));
   std::vector<std::thread> threads;
   for (int j = 1; j < jobs; ++j)
     threads.emplace_back(worker);

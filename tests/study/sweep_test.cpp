@@ -3,7 +3,10 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <chrono>
 #include <fstream>
+#include <map>
+#include <thread>
 
 #include "fresh_dir.h"
 
@@ -37,7 +40,7 @@ TEST(Sweep, RunsEveryTaskOnceOnSeveralWorkers) {
   SweepOptions o;
   o.jobs = 3;
   int last_done = 0;
-  o.progress = [&](const SweepProgress& p) { last_done = p.done; };
+  o.progress = [&](const std::string&, const SweepProgress& p) { last_done = p.done; };
   const SweepOutcome r = run_tasks(tasks, o);
   EXPECT_EQ(runs.load(), 17);
   EXPECT_EQ(r.ran, 17);
@@ -90,8 +93,12 @@ TEST(Sweep, RanksSplitTheTasksWithoutOverlap) {
 TEST(Sweep, AFailingTaskIsReportedAndLeftIncomplete) {
   const fs::path root = fresh_dir("fail");
   std::vector<Task> tasks(2);
-  tasks[0] = {"ok", root / "ok", [](const fs::path&) {}, {}};
-  tasks[1] = {"bad", root / "bad", [](const fs::path&) { throw std::runtime_error("boom"); }, {}};
+  tasks[0].id = "ok";
+  tasks[0].folder = root / "ok";
+  tasks[0].run = [](const fs::path&) {};
+  tasks[1].id = "bad";
+  tasks[1].folder = root / "bad";
+  tasks[1].run = [](const fs::path&) { throw std::runtime_error("boom"); };
   const SweepOutcome r = run_tasks(tasks, {});
   ASSERT_EQ(r.failures.size(), 1u);
   EXPECT_EQ(r.failures[0], "bad: boom");
@@ -128,6 +135,91 @@ TEST(Sweep, DamagedMarkersAndOutputsAreRedone) {
   EXPECT_EQ(r.found_complete, 1);
   for (const Task& t : tasks)
     EXPECT_TRUE(task_done(t)) << t.id;
+}
+
+// A task starts only once the tasks it needs are complete, whichever worker runs them, and a task
+// that needs nothing does not wait for them: on two workers the slow need (task 0) and the
+// independent task 1 run at once, and task 2 (it needs 0) starts after 0 ends.
+TEST(Sweep, ATaskStartsOnlyAfterTheTasksItNeeds) {
+  const fs::path root = fresh_dir("needs");
+  std::atomic<int> runs{0};
+  auto tasks = counting_tasks(root, 4, runs);
+  std::atomic<bool> first_done{false};
+  std::atomic<bool> second_saw_first_running{false};
+  std::atomic<bool> dependent_saw_first_done{false};
+  tasks[0].run = [&](const fs::path&) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(200));
+    first_done = true;
+  };
+  tasks[1].run = [&](const fs::path&) { second_saw_first_running = !first_done; };
+  tasks[2].needs = {0};
+  tasks[2].run = [&](const fs::path&) { dependent_saw_first_done = first_done.load(); };
+  tasks[3].needs = {0, 2};
+  SweepOptions o;
+  o.jobs = 2;
+  const SweepOutcome r = run_tasks(tasks, o);
+  EXPECT_EQ(r.ran, 4);
+  EXPECT_TRUE(second_saw_first_running);
+  EXPECT_TRUE(dependent_saw_first_done);
+  ASSERT_EQ(r.states.size(), 4u);
+  for (TaskState s : r.states)
+    EXPECT_EQ(s, TaskState::ran);
+}
+
+// A task whose need failed is dropped, not run, and the failure is the need's alone; a task not
+// wanted once its needs are met is dropped too; the others run.
+TEST(Sweep, TasksWhoseNeedFailedOrThatAreNotWantedAreDropped) {
+  const fs::path root = fresh_dir("dropped");
+  std::atomic<int> runs{0};
+  auto tasks = counting_tasks(root, 5, runs);
+  tasks[0].run = [](const fs::path&) { throw std::runtime_error("boom"); };
+  tasks[2].needs = {0};
+  tasks[3].needs = {1};
+  tasks[3].wanted = [] { return false; };
+  tasks[4].needs = {1};
+  tasks[4].wanted = [] { return true; };
+  std::map<std::string, SweepProgress> last;
+  SweepOptions o;
+  o.jobs = 2;
+  for (Task& t : tasks)
+    t.phase = "runs";
+  o.progress = [&](const std::string& phase, const SweepProgress& p) { last[phase] = p; };
+  const SweepOutcome r = run_tasks(tasks, o);
+  ASSERT_EQ(r.failures.size(), 1u);
+  EXPECT_EQ(r.failures[0], "t0: boom");
+  EXPECT_EQ(runs.load(), 2);  // tasks 1 and 4
+  const std::vector<TaskState> expected = {TaskState::failed, TaskState::ran, TaskState::dropped,
+                                           TaskState::dropped, TaskState::ran};
+  EXPECT_EQ(r.states, expected);
+  EXPECT_FALSE(fs::exists(tasks[2].folder));
+  EXPECT_FALSE(fs::exists(tasks[3].folder));
+  // The dropped tasks leave the phase's total: 3 done (the failure included) of 3.
+  EXPECT_EQ(last["runs"].done, 3);
+  EXPECT_EQ(last["runs"].total, 3);
+}
+
+// A need on another rank counts when it is complete there; one that is not is a failure of the
+// task that needs it. A need that is not before the task is refused.
+TEST(Sweep, NeedsOnOtherRanksAndOutOfOrderNeeds) {
+  const fs::path root = fresh_dir("needs_ranks");
+  std::atomic<int> runs{0};
+  auto tasks = counting_tasks(root, 4, runs);
+  tasks[1].needs = {0};
+  tasks[3].needs = {2};
+  SweepOptions o;
+  o.ranks = 2;
+  o.rank = 0;
+  run_tasks({tasks[0]}, o);  // task 0 done, as rank 0 would have before a barrier
+  runs = 0;
+  o.rank = 1;  // takes 1 (needs 0: complete) and 3 (needs 2: rank 0's, not complete)
+  const SweepOutcome r = run_tasks(tasks, o);
+  EXPECT_EQ(runs.load(), 1);
+  EXPECT_EQ(r.states[1], TaskState::ran);
+  EXPECT_EQ(r.states[3], TaskState::dropped);
+  ASSERT_EQ(r.failures.size(), 1u);
+  EXPECT_EQ(r.failures[0], "t3: needs t2, which another rank did not complete");
+  tasks[0].needs = {0};
+  EXPECT_THROW(run_tasks(tasks, {}), std::invalid_argument);
 }
 
 }  // namespace

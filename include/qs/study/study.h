@@ -1,7 +1,8 @@
 // A study: the grid the paper ran (docs/study.md). Sample seeds are prepared once (deposition,
 // settling, barely-stable F_c), each reduced by loose-end removal to every requested density, and
-// every (density, seed, intruder position, force) is one penetration run. Both phases are sets of
-// independent tasks (sweep.h): parallel on local cores, shared across MPI ranks, resumable.
+// every (density, seed, intruder position, force) is one penetration run. Samples, runs and extras
+// are tasks of one list (sweep.h), each run and extra after its seed's sample: parallel on local
+// cores, shared across MPI ranks, resumable.
 #pragma once
 
 #include <filesystem>
@@ -60,9 +61,9 @@ struct StudySpec {
 struct StudyOptions {
   int jobs = 1;
   const Ranks* ranks = nullptr;  // null: one process
-  // Phase name ("samples" or "runs") and its progress.
+  // After each task: its kind ("samples", "runs" or "extras") and that kind's progress.
   std::function<void(const std::string& phase, const SweepProgress&)> progress;
-  int kill_after_tasks = -1;  // testing: SIGKILL after this many tasks ran (samples and runs)
+  int kill_after_tasks = -1;  // testing: SIGKILL after this many tasks ran (of any kind)
   int kill_rank = -1;         // testing: only this rank kills itself (-1: every rank)
 };
 
