@@ -64,17 +64,34 @@ SweepOutcome run_tasks(const std::vector<Task>& tasks, const SweepOptions& optio
   }
   std::mutex mutex;
   std::condition_variable changed;
-  int running = 0;
-  const auto start = std::chrono::steady_clock::now();
+  const int jobs = std::max(1, std::min<int>(options.jobs, static_cast<int>(pending.size())));
+  // Seconds the tasks of each phase took, and how many ran, for the estimate of the time left.
+  std::map<std::string, std::pair<double, int>> took;
+  std::map<std::string, int> running_in;
   // Under the lock from here on, but for the tasks' own work.
   auto report = [&](const std::string& name) {
     if (!options.progress) return;
     SweepProgress p = phases[name];
-    const double elapsed =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    const std::size_t left = pending.size() + static_cast<std::size_t>(running);
-    // Wall time per completed task already reflects the parallel workers.
-    p.eta_seconds = outcome.ran > 0 ? elapsed / outcome.ran * static_cast<double>(left) : 0.0;
+    // Every task left at the mean time of its phase's tasks so far (of all tasks, for a phase
+    // none of whose tasks ran yet), shared by the workers; unknown before a task ran.
+    double seconds = 0.0;
+    int count = 0;
+    for (const auto& [phase, t] : took) {
+      seconds += t.first;
+      count += t.second;
+    }
+    auto mean = [&](const std::string& phase) {
+      const auto it = took.find(phase);
+      return it != took.end() ? it->second.first / it->second.second : seconds / count;
+    };
+    if (count > 0) {
+      double left = 0.0;
+      for (const std::size_t i : pending)
+        left += mean(tasks[i].phase);
+      for (const auto& [phase, n] : running_in)
+        left += n * mean(phase);
+      p.eta_seconds = left / jobs;
+    }
     options.progress(name, p);
   };
   for (const std::string& name : phase_order)
@@ -156,8 +173,9 @@ SweepOutcome run_tasks(const std::vector<Task>& tasks, const SweepOptions& optio
         continue;
       }
       const Task& task = tasks[*next];
-      ++running;
+      ++running_in[task.phase];
       lock.unlock();
+      const auto begun = std::chrono::steady_clock::now();
       std::string failure;
       try {
         std::error_code ec;
@@ -168,8 +186,13 @@ SweepOutcome run_tasks(const std::vector<Task>& tasks, const SweepOptions& optio
       } catch (const std::exception& e) {
         failure = task.id + ": " + e.what();
       }
+      const double seconds =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - begun).count();
       lock.lock();
-      --running;
+      --running_in[task.phase];
+      auto& [phase_seconds, phase_ran] = took[task.phase];
+      phase_seconds += seconds;
+      ++phase_ran;
       ++outcome.ran;
       finish(*next, failure);
       if (options.kill_after_tasks > 0 && outcome.ran >= options.kill_after_tasks &&
@@ -178,7 +201,6 @@ SweepOutcome run_tasks(const std::vector<Task>& tasks, const SweepOptions& optio
       }
     }
   };
-  const int jobs = std::max(1, std::min<int>(options.jobs, static_cast<int>(pending.size())));
   std::vector<std::thread> threads;
   for (int j = 1; j < jobs; ++j)
     threads.emplace_back(worker);

@@ -166,6 +166,33 @@ TEST(Sweep, ATaskStartsOnlyAfterTheTasksItNeeds) {
     EXPECT_EQ(s, TaskState::ran);
 }
 
+// The time left is each task's kind's mean so far: after the first of two slow tasks (300 ms), the
+// ten quick tasks after them count as slow ones (no quick one ran yet), about 3.3 s; after the
+// first quick one, nine quick ones (well under 0.9 s even if each took 0.1 s, a slow disk's
+// marker included), where the mean over all tasks would say about 1.8 s.
+TEST(Sweep, TheTimeLeftCountsEachTaskAtTheMeanOfItsKind) {
+  const fs::path root = fresh_dir("eta");
+  std::atomic<int> runs{0};
+  auto tasks = counting_tasks(root, 12, runs);
+  for (int i = 0; i < 12; ++i)
+    tasks[i].phase = i < 2 ? "slow" : "quick";
+  for (int i = 0; i < 2; ++i)
+    tasks[i].run = [](const fs::path&) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(300));
+    };
+  std::map<std::string, std::vector<SweepProgress>> seen;
+  SweepOptions o;
+  o.progress = [&](const std::string& phase, const SweepProgress& p) { seen[phase].push_back(p); };
+  run_tasks(tasks, o);
+  // Each kind: its report at the start, then one per task.
+  ASSERT_EQ(seen["slow"].size(), 3u);
+  ASSERT_EQ(seen["quick"].size(), 11u);
+  EXPECT_EQ(seen["slow"][0].eta_seconds, 0.0);  // nothing ran yet
+  EXPECT_GT(seen["slow"][1].eta_seconds, 2.4);
+  EXPECT_LT(seen["quick"][1].eta_seconds, 0.9);
+  EXPECT_EQ(seen["quick"][10].eta_seconds, 0.0);  // nothing left
+}
+
 // A task whose need failed is dropped, not run, and the failure is the need's alone; a task not
 // wanted once its needs are met is dropped too; the others run.
 TEST(Sweep, TasksWhoseNeedFailedOrThatAreNotWantedAreDropped) {

@@ -35,7 +35,7 @@ struct Task {
 struct SweepProgress {
   int done = 0;   // complete tasks of the phase (including those found complete at the start)
   int total = 0;  // this rank's tasks of the phase, less those dropped so far
-  double eta_seconds = 0.0;  // for every task left, from the mean time per task run so far
+  double eta_seconds = 0.0;  // for every task left, at the mean time of its kind so far
 };
 
 struct SweepOptions {
