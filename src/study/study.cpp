@@ -80,6 +80,12 @@ std::vector<DensityReached> parse_densities(const std::string& text, const std::
   return out;
 }
 
+// What a sample task's densities.row (in `folder`) says its seed reached.
+std::vector<DensityReached> read_densities_row(const fs::path& folder) {
+  const fs::path rows = folder / "densities.row";
+  return parse_densities(densities_csv_header() + text::read_file(rows), rows.string());
+}
+
 // The (density label, seed) pairs of `reached` that do not stand for their density of `spec`
 // (reaches_density), with the note that says so for each, in the table's order.
 struct LeftOut {
@@ -372,12 +378,12 @@ bool sample_task_intact(const StudySpec& spec, std::uint64_t seed, const fs::pat
 // Whether a seed's sample of `density` stands for it (reaches_density), from the densities.row of
 // its complete sample task.
 bool seed_reaches(const fs::path& out, std::uint64_t seed, const DensitySpec& density) {
-  const fs::path rows = sample_folder(out, seed) / "densities.row";
-  for (const DensityReached& r :
-       parse_densities(densities_csv_header() + text::read_file(rows), rows.string())) {
+  const fs::path folder = sample_folder(out, seed);
+  for (const DensityReached& r : read_densities_row(folder)) {
     if (r.label == density.label) return reaches_density(density, r.volume_fraction);
   }
-  throw std::runtime_error(rows.string() + ": no row for density " + density.label);
+  throw std::runtime_error((folder / "densities.row").string() + ": no row for density " +
+                           density.label);
 }
 
 bool run_task_intact(const fs::path& folder) {
@@ -559,9 +565,7 @@ StudyOutcome run_study(const StudySpec& spec, const fs::path& out, const StudyOp
   // What each seed's samples reached, for the notes and the count of runs.
   std::vector<DensityReached> reached;
   for (std::size_t i = 0; i < samples; ++i) {
-    const fs::path rows = tasks[i].folder / "densities.row";
-    for (DensityReached& dr :
-         parse_densities(densities_csv_header() + text::read_file(rows), rows.string()))
+    for (DensityReached& dr : read_densities_row(tasks[i].folder))
       reached.push_back(std::move(dr));
   }
   const LeftOut left = left_out(spec, reached);

@@ -45,14 +45,22 @@ SweepOutcome run_tasks(const std::vector<Task>& tasks, const SweepOptions& optio
   }
   SweepOutcome outcome;
   outcome.states.assign(tasks.size(), TaskState::other_rank);
-  // The tasks of this rank left to do, in the list's order, and the phases' progress.
+  // Per phase: its progress, and the seconds its tasks took, how many ran and how many run now
+  // (for the estimate of the time left).
+  struct Phase {
+    SweepProgress progress;
+    double seconds = 0.0;
+    int ran = 0;
+    int running = 0;
+  };
+  // The tasks of this rank left to do, in the list's order.
   std::vector<std::size_t> pending;
-  std::map<std::string, SweepProgress> phases;
+  std::map<std::string, Phase> phases;
   std::vector<std::string> phase_order;  // as they first appear
   for (std::size_t i = 0; i < tasks.size(); ++i) {
     if (static_cast<int>(i % static_cast<std::size_t>(options.ranks)) != options.rank) continue;
     if (phases.count(tasks[i].phase) == 0) phase_order.push_back(tasks[i].phase);
-    SweepProgress& phase = phases[tasks[i].phase];
+    SweepProgress& phase = phases[tasks[i].phase].progress;
     ++phase.total;
     if (task_done(tasks[i])) {
       outcome.states[i] = TaskState::found_complete;
@@ -65,31 +73,27 @@ SweepOutcome run_tasks(const std::vector<Task>& tasks, const SweepOptions& optio
   std::mutex mutex;
   std::condition_variable changed;
   const int jobs = std::max(1, std::min<int>(options.jobs, static_cast<int>(pending.size())));
-  // Seconds the tasks of each phase took, and how many ran, for the estimate of the time left.
-  std::map<std::string, std::pair<double, int>> took;
-  std::map<std::string, int> running_in;
   // Under the lock from here on, but for the tasks' own work.
   auto report = [&](const std::string& name) {
     if (!options.progress) return;
-    SweepProgress p = phases[name];
+    SweepProgress p = phases[name].progress;
     // Every task left at the mean time of its phase's tasks so far (of all tasks, for a phase
     // none of whose tasks ran yet), shared by the workers; unknown before a task ran.
     double seconds = 0.0;
-    int count = 0;
-    for (const auto& [phase, t] : took) {
-      seconds += t.first;
-      count += t.second;
+    int ran = 0;
+    for (const auto& [key, phase] : phases) {
+      seconds += phase.seconds;
+      ran += phase.ran;
     }
-    auto mean = [&](const std::string& phase) {
-      const auto it = took.find(phase);
-      return it != took.end() ? it->second.first / it->second.second : seconds / count;
+    auto mean = [&](const Phase& phase) {
+      return phase.ran > 0 ? phase.seconds / phase.ran : seconds / ran;
     };
-    if (count > 0) {
+    if (ran > 0) {
       double left = 0.0;
       for (const std::size_t i : pending)
-        left += mean(tasks[i].phase);
-      for (const auto& [phase, n] : running_in)
-        left += n * mean(phase);
+        left += mean(phases[tasks[i].phase]);
+      for (const auto& [key, phase] : phases)
+        left += phase.running * mean(phase);
       p.eta_seconds = left / jobs;
     }
     options.progress(name, p);
@@ -117,13 +121,13 @@ SweepOutcome run_tasks(const std::vector<Task>& tasks, const SweepOptions& optio
   auto finish = [&](std::size_t i, const std::string& failure) {
     outcome.states[i] = failure.empty() ? TaskState::ran : TaskState::failed;
     if (!failure.empty()) outcome.failures.push_back(failure);
-    ++phases[tasks[i].phase].done;
+    ++phases[tasks[i].phase].progress.done;
     report(tasks[i].phase);
     changed.notify_all();
   };
   auto drop = [&](std::size_t i) {
     outcome.states[i] = TaskState::dropped;
-    --phases[tasks[i].phase].total;
+    --phases[tasks[i].phase].progress.total;
     report(tasks[i].phase);
   };
   // The first pending task whose needs are met and that is wanted, taken off the list; tasks that
@@ -140,16 +144,7 @@ SweepOutcome run_tasks(const std::vector<Task>& tasks, const SweepOptions& optio
       }
       const std::size_t i = *it;
       it = pending.erase(it);
-      bool wanted = met > 0;
-      if (wanted && task.wanted) {
-        try {
-          wanted = task.wanted();
-        } catch (const std::exception& e) {
-          finish(i, task.id + ": " + e.what());
-          continue;
-        }
-      }
-      if (!wanted) {
+      if (met < 0) {
         // A need that failed here has said so; one that another rank left undone has not.
         for (const std::size_t need : task.needs) {
           if (outcome.states[need] == TaskState::other_rank && need_state(need) < 0)
@@ -157,6 +152,15 @@ SweepOutcome run_tasks(const std::vector<Task>& tasks, const SweepOptions& optio
                                        ", which another rank did not complete");
         }
         drop(i);
+        continue;
+      }
+      try {
+        if (task.wanted && !task.wanted()) {
+          drop(i);
+          continue;
+        }
+      } catch (const std::exception& e) {
+        finish(i, task.id + ": " + e.what());
         continue;
       }
       return i;
@@ -173,7 +177,7 @@ SweepOutcome run_tasks(const std::vector<Task>& tasks, const SweepOptions& optio
         continue;
       }
       const Task& task = tasks[*next];
-      ++running_in[task.phase];
+      ++phases[task.phase].running;
       lock.unlock();
       const auto begun = std::chrono::steady_clock::now();
       std::string failure;
@@ -189,10 +193,10 @@ SweepOutcome run_tasks(const std::vector<Task>& tasks, const SweepOptions& optio
       const double seconds =
           std::chrono::duration<double>(std::chrono::steady_clock::now() - begun).count();
       lock.lock();
-      --running_in[task.phase];
-      auto& [phase_seconds, phase_ran] = took[task.phase];
-      phase_seconds += seconds;
-      ++phase_ran;
+      Phase& phase = phases[task.phase];
+      --phase.running;
+      phase.seconds += seconds;
+      ++phase.ran;
       ++outcome.ran;
       finish(*next, failure);
       if (options.kill_after_tasks > 0 && outcome.ran >= options.kill_after_tasks &&
