@@ -80,9 +80,9 @@ enum class SolverKernel : std::uint8_t {
   // the sweeps are Anderson-mixed (one colour order while mixing) on one thread.
   colored = 2,
   // Domain-wise Gauss-Seidel (docs/model.md section 8): the rows, in memory order, are cut into
-  // `domains` runs; each sweep visits every domain's interior rows in a fresh random order, the
-  // domains on `threads` threads at once, then the rows between domains on one thread.
-  // Bit-identical for any thread count at a given `domains`.
+  // `domains` runs; each sweep visits every domain's rows in a fresh random order, the domains on
+  // `threads` threads at once, and the rows between domains on the first thread while the others
+  // sweep the rows away from them. Bit-identical for any thread count at a given `domains`.
   domains = 3,
   // The default: the kernel measured faster for the scene's contact law, chosen at every solve
   // by kernel_in_use() below (docs/decisions/0014-automatic-kernel.md).

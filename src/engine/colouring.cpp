@@ -100,7 +100,7 @@ std::uint64_t row_cost(const ContactRow& r) {
 void plan_domains(std::span<const ContactRow> rows, std::size_t discs, int domains, Rng& rng,
                   DomainPlan& plan) {
   const std::size_t n = rows.size();
-  const std::size_t lists = static_cast<std::size_t>(domains) + 1;
+  const std::size_t lists = 2 * static_cast<std::size_t>(domains) + 1;
   // Domain d takes the rows (in memory order) from the first whose preceding cost reaches d /
   // domains of the total; owner[disc] = the domain of the first row it is the first movable body
   // of; discs that are no row's first body join the domain of the disc before.
@@ -128,15 +128,38 @@ void plan_domains(std::span<const ContactRow> rows, std::size_t discs, int domai
       last = owner[i];
   }
   // A row whose movable bodies all lie in one domain is interior to it; the others (between
-  // domains, or without a movable body) are the boundary, the last list.
+  // domains, or without a movable body) are the boundary, the last list. An interior row that
+  // moves a disc of a boundary row is shallow (list d), any other deep (list domains + d).
+  const auto boundary = static_cast<std::size_t>(2 * domains);
   std::vector<std::vector<std::uint32_t>> list(lists);
+  static thread_local std::vector<std::int32_t> domain_of;
+  domain_of.resize(n);
   for (std::uint32_t k = 0; k < n; ++k) {
     const ContactRow& r = rows[k];
     const std::int32_t da = movable(r.a, r.wa, r.ia, discs) ? owner[r.a] : -1;
     const std::int32_t db = movable(r.b, r.wb, r.ib, discs) ? owner[r.b] : -1;
     std::int32_t l = da >= 0 ? da : db;
-    if ((da >= 0 && db >= 0 && da != db) || l < 0) l = domains;  // boundary
-    list[static_cast<std::size_t>(l)].push_back(k);
+    if ((da >= 0 && db >= 0 && da != db) || l < 0) l = -1;  // boundary
+    domain_of[k] = l;
+  }
+  static thread_local std::vector<std::uint8_t> on_boundary;
+  on_boundary.assign(discs, 0);
+  for (std::uint32_t k = 0; k < n; ++k) {
+    if (domain_of[k] >= 0) continue;
+    const ContactRow& r = rows[k];
+    if (movable(r.a, r.wa, r.ia, discs)) on_boundary[r.a] = 1;
+    if (movable(r.b, r.wb, r.ib, discs)) on_boundary[r.b] = 1;
+  }
+  for (std::uint32_t k = 0; k < n; ++k) {
+    const ContactRow& r = rows[k];
+    const std::int32_t dk = domain_of[k];
+    if (dk < 0) {
+      list[boundary].push_back(k);
+      continue;
+    }
+    const bool shallow = (movable(r.a, r.wa, r.ia, discs) && on_boundary[r.a] != 0) ||
+                         (movable(r.b, r.wb, r.ib, discs) && on_boundary[r.b] != 0);
+    list[static_cast<std::size_t>(shallow ? dk : domains + dk)].push_back(k);
   }
   plan.rng.clear();
   for (std::size_t l = 0; l < lists; ++l) {

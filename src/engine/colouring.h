@@ -26,9 +26,12 @@ void colour_rows(std::span<const ContactRow> rows, std::size_t bodies, Rng& rng,
 // closed 2.25 times one the sweep will likely skip; colouring.cpp); a domain owns the discs that
 // its rows' first bodies span.
 // A row whose movable bodies all belong to one domain is interior to it; any other row is a
-// boundary row. The rows are packed list by list (the interior rows of each domain, then the
-// boundary rows), each list grouped by colour (rows of a colour share no movable body) and in
-// memory order within a colour.
+// boundary row. An interior row that moves a disc that a boundary row moves too is shallow, any
+// other interior row deep: a deep row shares no movable body with a boundary row or with another
+// domain's rows. The rows are packed list by list, 2 domains + 1 lists: the shallow rows of each
+// domain (list d), the deep rows of each domain (list domains + d), then the boundary rows, each
+// list grouped by colour (rows of a colour share no movable body) and in memory order within a
+// colour.
 struct DomainPlan {
   std::vector<std::vector<std::uint32_t>> begin;  // per list: its first packed row per colour
                                                   // (and its end)

@@ -53,6 +53,18 @@ std::chrono::steady_clock::duration wait_for_change(const std::atomic<T>& value,
   return std::chrono::steady_clock::now() - start;
 }
 
+// Waits until `value` reaches at least `target` (wait_for_change); returns the time waited past
+// the spins.
+inline std::chrono::steady_clock::duration wait_for_count(const std::atomic<int>& value,
+                                                          int target) {
+  std::chrono::steady_clock::duration waited{};
+  for (int v = value.load(std::memory_order_acquire); v < target;
+       v = value.load(std::memory_order_acquire)) {
+    waited += wait_for_change(value, v);
+  }
+  return waited;
+}
+
 // A sense-reversing barrier for `count` threads. arrive_and_wait returns the time this thread
 // waited past the spin (wait_for_change; zero for the last to arrive).
 class Barrier {

@@ -335,7 +335,9 @@ TEST(SolverKernel, DomainKernelIsBitIdenticalForAnyThreadCount) {
 // a force costs 9, an idle one (open, no force, not cohesive) 4. On a chain of 900 discs whose
 // first 450 rows carry a force, two domains split the cost 4050 + 1800 = 5850 at 2925, that is
 // after 325 loaded rows; with every row idle they split at 450. Each cut puts the one row
-// between the two domains on the boundary list.
+// between the two domains on the boundary list (the last), and the row on either side of it,
+// which moves one of its discs, on its domain's shallow list (the first two); the rest of each
+// domain is deep (the next two).
 TEST(SolverKernel, DomainCutsBalanceTheEstimatedCostOfTheRows) {
   auto rows_of_a_chain = [](int loaded) {
     std::vector<ContactRow> rows(900);
@@ -361,10 +363,10 @@ TEST(SolverKernel, DomainCutsBalanceTheEstimatedCostOfTheRows) {
   detail::DomainPlan plan;
   const std::vector<ContactRow> half = rows_of_a_chain(450);
   detail::plan_domains(half, 901, 2, rng, plan);
-  EXPECT_EQ(sizes(plan), (std::vector<std::uint32_t>{324, 575, 1}));
+  EXPECT_EQ(sizes(plan), (std::vector<std::uint32_t>{1, 1, 323, 574, 1}));
   const std::vector<ContactRow> idle = rows_of_a_chain(0);
   detail::plan_domains(idle, 901, 2, rng, plan);
-  EXPECT_EQ(sizes(plan), (std::vector<std::uint32_t>{449, 450, 1}));
+  EXPECT_EQ(sizes(plan), (std::vector<std::uint32_t>{1, 1, 448, 449, 1}));
 }
 
 // The guard in the domain kernel: thread 0 taking every domain over after the second sweep gives
