@@ -551,6 +551,12 @@ StudyOutcome run_study(const StudySpec& spec, const fs::path& out, const StudyOp
     ranks->barrier();
     outcome.failures = s.failures;
     if (ranks->any(!outcome.failures.empty())) return outcome;
+    // The samples' progress is told: the rest of the list does not tell it again.
+    if (sweep.progress) {
+      sweep.progress = [tell = sweep.progress](const std::string& phase, const SweepProgress& p) {
+        if (phase != "samples") tell(phase, p);
+      };
+    }
   }
   const SweepOutcome r = run_tasks(tasks, sweep);
   outcome.failures.insert(outcome.failures.end(), r.failures.begin(), r.failures.end());

@@ -68,7 +68,13 @@ grown_equals_whole grown_f 'study.forces=[0.3]' runs/min/seed_5_x0/F0.3000
 
 if [ -n "$mpi_qs" ]; then
   export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
-  mpirun -np 2 --oversubscribe "$mpi_qs" study "$study" --out "$work/mpi" --jobs 1 -q
+  mpirun -np 2 --oversubscribe "$mpi_qs" study "$study" --out "$work/mpi" --jobs 1 \
+    2>"$work/mpi.log" >/dev/null
+  # Rank 0 tells each step of its samples' progress once (the rest of the list does not repeat it).
+  if [ -n "$(grep '^study: samples ' "$work/mpi.log" | uniq -d)" ]; then
+    echo "FAIL: the MPI study told a samples line twice"; cat "$work/mpi.log"; exit 1
+  fi
+  grep -q '^study: runs ' "$work/mpi.log" || { echo "FAIL: no runs progress"; cat "$work/mpi.log"; exit 1; }
   cmp "$work/whole/runs.csv" "$work/mpi/runs.csv"
   for f in $(cd "$work/whole" && find runs -name series.csv | sort); do
     cmp "$work/whole/$f" "$work/mpi/$f"
