@@ -4,12 +4,57 @@
 #include <algorithm>
 #include <cmath>
 
+#include "geometry.h"
 #include "qs/diagnostics.h"
 #include "stages.h"
 
 namespace qs::detail {
 
-// Candidate pairs, eq. (15): gap below d_c plus what can close within the step.
+namespace {
+
+// The pair list's margin beyond the step's cutoff, in mean disc radii: wider keeps it more steps,
+// narrower filters fewer pairs every step.
+constexpr double pair_list_margin = 0.5;
+
+bool same_walls(std::span<const WallDef> a, std::span<const WallDef> b) {
+  return std::equal(a.begin(), a.end(), b.begin(), b.end(), [](const WallDef& u, const WallDef& v) {
+    return u.shape == v.shape && u.point.x == v.point.x && u.point.y == v.point.y &&
+           u.normal.x == v.normal.x && u.normal.y == v.normal.y && u.end.x == v.end.x &&
+           u.end.y == v.end.y;
+  });
+}
+
+// Whether the list still holds every pair whose gap is below `cutoff`: the same discs, radii,
+// walls and box, and no two discs moved, together, by more than the list's cutoff exceeds
+// `cutoff`. A gap changes by at most the sum of its discs' displacements (a disc-wall gap by at
+// most the disc's), so a pair outside the list, whose gap was at least list.cutoff, is still at
+// least `cutoff` away (docs/theory.md section 5). The last term absorbs the rounding of the gaps.
+bool pair_list_holds(const PairList& list, const Model& model, std::span<const Vec2> position,
+                     double cutoff) {
+  if (list.cutoff < 0.0 || list.radius != model.radius || !same_walls(list.walls, model.walls) ||
+      list.width != periodic_width(model.def) || list.x_min != model.def.x_min) {
+    return false;
+  }
+  double first = 0.0, second = 0.0, scale = 0.0;  // the two largest squared displacements
+  for (std::size_t i = 0; i < position.size(); ++i) {
+    const Vec2 d = position[i] - list.position[i];
+    const double d2 = dot(d, d);
+    if (d2 > first) {
+      second = first;
+      first = d2;
+    } else if (d2 > second) {
+      second = d2;
+    }
+    scale = std::max({scale, std::abs(position[i].x), std::abs(position[i].y)});
+  }
+  const double rounding = 1e-12 * (scale + list.cutoff + 1.0);
+  return cutoff + std::sqrt(first) + std::sqrt(second) + rounding <= list.cutoff;
+}
+
+}  // namespace
+
+// Candidate pairs, eq. (15): gap below d_c plus what can close within the step; taken from the
+// pair list, searched again (with the margin) when it no longer holds them all.
 void find_candidate_pairs(const Model& model, const State& state, StepScratch& scratch) {
   const WorldDef& def = model.def;
   const double dt = def.solver.dt;
@@ -24,10 +69,22 @@ void find_candidate_pairs(const Model& model, const State& state, StepScratch& s
     }
     speed_bound = std::max(speed_bound, s);
   }
-  const double cutoff =
+  scratch.cutoff =
       (cohesion_on ? material.cohesion_range : 0.0) + 4.0 * speed_bound * dt + def.solver.skin;
+  PairList& list = scratch.pair_list;
+  if (pair_list_holds(list, model, state.position, scratch.cutoff)) return;
+  double mean_radius = 0.0;
+  for (const double r : model.radius)
+    mean_radius += r / static_cast<double>(model.disc_count());
+  list.cutoff = scratch.cutoff + pair_list_margin * mean_radius;
+  list.position = state.position;
+  list.radius = model.radius;
+  list.walls = model.walls;
+  list.width = periodic_width(def);
+  list.x_min = def.x_min;
+  ++list.builds;
   scratch.candidates.clear();
-  find_candidates(model, state.position, cutoff, scratch.cells, scratch.candidates);
+  find_candidates(model, state.position, list.cutoff, scratch.cells, scratch.candidates);
 }
 
 // Contact rows: geometry, effective masses, bounds; memory carried over by key.
@@ -68,6 +125,7 @@ void build_contact_rows(const Model& model, State& state, StepScratch& scratch, 
     row.a = pair.a;
     row.b = wall ? static_slot : pair.b;
     row.gap = contact_gap(model, state.position, pair.a, pair.b, &row.n);
+    if (!(row.gap < scratch.cutoff)) continue;  // in the pair list's margin only
     row.ra = model.radius[pair.a];
     row.rb = wall ? 0.0 : model.radius[pair.b];
     row.wa = inverse_mass(row.a);

@@ -18,12 +18,26 @@
 
 namespace qs::detail {
 
-// Per-step buffers of a World, rebuilt every step (their contents never carry over into a
-// result); kept to reuse their memory.
+// The candidate pairs of eq. (15) found with a cutoff widened by a margin (a Verlet list), kept
+// while no pair outside it can have come within the step's cutoff (contact_rows.cpp).
+struct PairList {
+  double cutoff = -1.0;             // the widened cutoff it was found with; < 0: none
+  std::vector<Vec2> position;       // the discs' positions then
+  std::vector<double> radius;       // their radii
+  std::vector<WallDef> walls;       // the walls
+  double width = 0.0, x_min = 0.0;  // the periodic box
+  std::uint64_t builds = 0;         // searches made (for tests)
+};
+
+// Per-step buffers of a World (their contents never carry over into a result: the pair list
+// only saves searches, every step keeps exactly the pairs within its own cutoff); kept to reuse
+// their memory.
 struct StepScratch {
-  std::vector<CandidatePair> candidates;  // sorted by (a, b)
+  std::vector<CandidatePair> candidates;  // sorted by (a, b): the pair list's, a superset
+  double cutoff = 0.0;                    // this step's cutoff of eq. (15)
+  PairList pair_list;
   CellList cells;
-  std::vector<ContactRow> rows;        // one per candidate of finite total mass
+  std::vector<ContactRow> rows;        // one per candidate within the cutoff, of finite total mass
   std::vector<BodyVelocity> velocity;  // (discs + 1): the last slot is the walls' static one
   std::vector<std::uint32_t> order;    // the reference kernel's visiting order
 };

@@ -1,6 +1,8 @@
 // The cell list is private to the engine (src/engine/broad_phase.h); this test holds it to the
 // brute-force oracle.
 #include "engine/broad_phase.h"
+#include "engine/geometry.h"
+#include "engine/stages.h"
 
 #include <gtest/gtest.h>
 
@@ -112,6 +114,86 @@ TEST(BroadPhase, SparseFarAwayDiscStillFound) {
   d.position = {1e6 + 0.5, 1e6 + 0.5};
   world.add_disc(d);
   expect_same_as_brute_force(world, 0.0);
+}
+
+// The pair list of the contact-rows stage (a Verlet list, docs/theory.md section 5): every step's
+// rows are exactly the pairs within that step's cutoff, as the brute-force search finds them,
+// whether the list was reused or searched again. It is reused while the discs move little (here
+// 0.002 a step and coordinate against a margin of 0.25), and searched again when two discs move
+// past its margin together (0.3 a coordinate; and two that each move less than it), when the
+// cutoff grows past it (a fast disc), and when a radius changes.
+TEST(BroadPhase, PairListGivesExactlyEachStepsPairs) {
+  for (const bool periodic : {false, true}) {
+    WorldDef def;
+    def.solver.dt = 0.01;
+    def.solver.skin = 0.1;  // pairs near the cutoff, which the moves take across it
+    def.periodic_x = periodic;
+    def.x_min = 0.0;
+    def.x_max = 24.0;
+    World world(def);
+    world.add_wall(test::floor_at(0.0));
+    Rng rng(periodic ? 4 : 3);
+    for (int i = 0; i < 600; ++i) {
+      DiscDef d;
+      d.radius = 0.5;
+      d.position = {rng.uniform(0.0, 24.0), rng.uniform(0.0, 18.0)};
+      world.add_disc(d);
+    }
+    Model model = world.model();
+    State state = world.state();
+    detail::StepScratch scratch;
+    auto check_step = [&](const std::string& what) {
+      StepStats stats;
+      detail::find_candidate_pairs(model, state, scratch);
+      detail::build_contact_rows(model, state, scratch, stats);
+      std::vector<std::uint64_t> rows;
+      for (const ContactRow& r : scratch.rows)
+        rows.push_back((std::uint64_t{r.a} << 32u) | r.pair_b);
+      std::vector<CandidatePair> expected;
+      find_candidates_brute_force(model, state.position, scratch.cutoff, expected);
+      EXPECT_EQ(rows, keys(expected)) << what;
+      EXPECT_FALSE(rows.empty());
+    };
+    for (int step = 0; step < 60; ++step) {
+      const double move = step % 20 == 19 ? 0.3 : 0.002;
+      for (Vec2& x : state.position) {
+        x.x = std::clamp(x.x + rng.uniform(-move, move), 0.0, 23.999);
+        x.y += rng.uniform(-move, move);
+      }
+      check_step("step " + std::to_string(step));
+    }
+    EXPECT_EQ(scratch.pair_list.builds, 4u);  // the first step and the three large moves
+    // Two discs just outside the list, each moved by 0.15 towards the other: neither alone passes
+    // the margin, together they do, and their gap falls below the cutoff.
+    {
+      std::vector<CandidatePair> near;
+      find_candidates_brute_force(model, state.position, scratch.pair_list.cutoff + 0.05, near);
+      bool moved = false;
+      for (const CandidatePair& p : near) {
+        if ((p.b & ContactMemory::wall_flag) != 0) continue;
+        Vec2 n;
+        const double gap =
+            detail::disc_gap(state.position[p.a], model.radius[p.a], state.position[p.b],
+                             model.radius[p.b], detail::periodic_width(model.def), &n);
+        if (gap < scratch.pair_list.cutoff) continue;
+        state.position[p.a] = state.position[p.a] + 0.15 * n;
+        state.position[p.b] = state.position[p.b] - 0.15 * n;
+        moved = true;
+        break;
+      }
+      ASSERT_TRUE(moved);
+      check_step("two discs closing together");
+      EXPECT_EQ(scratch.pair_list.builds, 5u);
+    }
+    state.velocity[0] = {30.0, 0.0};  // the cutoff grows by 4 |v| dt = 1.2
+    check_step("fast disc");
+    EXPECT_EQ(scratch.pair_list.builds, 6u);
+    check_step("fast disc again");
+    EXPECT_EQ(scratch.pair_list.builds, 6u);
+    model.radius[7] = 0.55;
+    check_step("a radius changed");
+    EXPECT_EQ(scratch.pair_list.builds, 7u);
+  }
 }
 
 }  // namespace
