@@ -39,6 +39,7 @@ bool pair_list_holds(const PairList& list, const Model& model, std::span<const V
   for (std::size_t i = 0; i < position.size(); ++i) {
     const Vec2 d = position[i] - list.position[i];
     const double d2 = dot(d, d);
+    if (std::isnan(d2)) return false;
     if (d2 > first) {
       second = first;
       first = d2;

@@ -7,6 +7,8 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
+#include <string>
 
 #include "scenes.h"
 
@@ -121,7 +123,7 @@ TEST(BroadPhase, SparseFarAwayDiscStillFound) {
 // whether the list was reused or searched again. It is reused while the discs move little (here
 // 0.002 a step and coordinate against a margin of 0.25), and searched again when two discs move
 // past its margin together (0.3 a coordinate; and two that each move less than it), when the
-// cutoff grows past it (a fast disc), and when a radius changes.
+// cutoff grows past it (a fast disc), when a radius changes and when a position is not a number.
 TEST(BroadPhase, PairListGivesExactlyEachStepsPairs) {
   for (const bool periodic : {false, true}) {
     WorldDef def;
@@ -193,6 +195,9 @@ TEST(BroadPhase, PairListGivesExactlyEachStepsPairs) {
     model.radius[7] = 0.55;
     check_step("a radius changed");
     EXPECT_EQ(scratch.pair_list.builds, 7u);
+    state.position[9].x = std::nan("");  // left to the check stage; no pair of it either way
+    check_step("a position not a number");
+    EXPECT_EQ(scratch.pair_list.builds, 8u);
   }
 }
 
