@@ -459,6 +459,7 @@ StudyOutcome run_study(const StudySpec& spec, const fs::path& out, const StudyOp
   // One list: the samples, then the extras, then the runs, each extra and run after its seed's
   // sample. A worker takes the first task whose sample is ready, so a seed's runs start as soon
   // as its sample is done, and the extras, the longest tasks, start first.
+  const std::string samples_phase = "samples";
   std::vector<Task> tasks;
   for (int k = 0; k < spec.seeds; ++k) {
     const std::uint64_t seed = first + static_cast<std::uint64_t>(k);
@@ -471,7 +472,7 @@ StudyOutcome run_study(const StudySpec& spec, const fs::path& out, const StudyOp
     t.intact = [&spec, seed, &out](const fs::path& folder) {
       return sample_task_intact(spec, seed, out, folder);
     };
-    t.phase = "samples";
+    t.phase = samples_phase;
     tasks.push_back(std::move(t));
   }
   const std::size_t samples = tasks.size();
@@ -553,8 +554,9 @@ StudyOutcome run_study(const StudySpec& spec, const fs::path& out, const StudyOp
     if (ranks->any(!outcome.failures.empty())) return outcome;
     // The samples' progress is told: the rest of the list does not tell it again.
     if (sweep.progress) {
-      sweep.progress = [tell = sweep.progress](const std::string& phase, const SweepProgress& p) {
-        if (phase != "samples") tell(phase, p);
+      sweep.progress = [tell = sweep.progress, samples_phase](const std::string& phase,
+                                                              const SweepProgress& p) {
+        if (phase != samples_phase) tell(phase, p);
       };
     }
   }
